@@ -1,0 +1,16 @@
+// Each CLI command registers itself on the app; its callback runs the library and throws
+// aniclipart::Error on failure (main() maps the error kind to the exit code).
+#pragma once
+
+namespace CLI {
+class App;
+}
+
+namespace aniclipart::cli {
+
+void add_render_command(CLI::App& app);     // render: SVG → PNG
+void add_inspect_command(CLI::App& app);    // inspect: paths, points, paints, warnings
+void add_normalize_command(CLI::App& app);  // normalize: SVG → normalized SVG
+void add_dev_commands(CLI::App& app);       // dev: forward, tokenize, keys (model parity tools)
+
+}  // namespace aniclipart::cli

@@ -1,0 +1,40 @@
+// aniclipart — the command-line tool. Exit codes: 0 success, 1 usage error, 2 bad input,
+// 3 internal error.
+#include <CLI/CLI.hpp>
+
+#include <cstdio>
+#include <exception>
+
+#include "aniclipart/core/atomic_file.h"
+#include "aniclipart/core/error.h"
+#include "commands.h"
+
+int main(int argc, char** argv) {
+  CLI::App app{"aniclipart: text-guided animation of static clipart (SVG, PNG)", "aniclipart"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", "aniclipart 0.1.0");
+  aniclipart::cli::add_render_command(app);
+  aniclipart::cli::add_inspect_command(app);
+  aniclipart::cli::add_normalize_command(app);
+  aniclipart::cli::add_dev_commands(app);
+  aniclipart::core::install_interrupt_cleanup();
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    app.exit(e);
+    return 1;
+  } catch (const aniclipart::Error& e) {
+    std::fprintf(stderr, "aniclipart: error: %s\n", e.what());
+    return e.exit_code();
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "aniclipart: internal error: %s\n", e.what());
+    return 3;
+  }
+  return 0;
+}

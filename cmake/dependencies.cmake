@@ -1,0 +1,44 @@
+# Every third-party dependency, found once. Debian 12 packages (scripts/setup.sh installs them).
+find_package(Threads REQUIRED)
+
+# LibTorch: Debian's libtorch-dev, or the one inside a pip-installed PyTorch (GPU machine):
+# pass -DCMAKE_PREFIX_PATH=$(python3 -c 'import torch;print(torch.utils.cmake_prefix_path)').
+find_package(Torch REQUIRED)
+if(NOT TARGET aniclipart_torch)
+  add_library(aniclipart_torch INTERFACE)
+  target_link_libraries(aniclipart_torch INTERFACE ${TORCH_LIBRARIES})
+  target_include_directories(aniclipart_torch INTERFACE ${TORCH_INCLUDE_DIRS})
+  # LibTorch's own flags (e.g. -D_GLIBCXX_USE_CXX11_ABI) must reach everything that includes it.
+  separate_arguments(_torch_flags UNIX_COMMAND "${TORCH_CXX_FLAGS}")
+  target_compile_options(aniclipart_torch INTERFACE ${_torch_flags})
+endif()
+if(TORCH_CUDA_LIBRARIES OR CUDA_FOUND)
+  set(ANICLIPART_HAVE_CUDA ON)
+else()
+  set(ANICLIPART_HAVE_CUDA OFF)
+endif()
+
+# One precompiled header for the LibTorch-heavy targets (ATen is most of the compile time).
+add_library(aniclipart_torch_pch STATIC ${PROJECT_SOURCE_DIR}/cmake/pch_stub.cpp)
+target_link_libraries(aniclipart_torch_pch PUBLIC aniclipart_torch)
+if(ANICLIPART_USE_PCH)
+  target_precompile_headers(aniclipart_torch_pch PRIVATE <ATen/ATen.h> <torch/csrc/autograd/custom_function.h> <vector> <string>)
+endif()
+
+if(NOT ANICLIPART_TORCH_ONLY)
+  find_package(PkgConfig REQUIRED)
+  find_package(pugixml REQUIRED)
+  find_package(nlohmann_json 3 REQUIRED)
+  find_package(CLI11 CONFIG REQUIRED)
+  find_package(PNG REQUIRED)
+endif()
+
+if(ANICLIPART_BUILD_TESTS)
+  find_package(GTest REQUIRED)
+  include(GoogleTest)
+endif()
+if(ANICLIPART_BUILD_BENCH)
+  find_package(benchmark REQUIRED)
+endif()
+
+set(ANICLIPART_SHARED_DIR "${PROJECT_SOURCE_DIR}/../shared" CACHE PATH "The shared/ folder (fixtures, peers) beside the checkout")

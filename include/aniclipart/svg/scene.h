@@ -1,0 +1,149 @@
+// svg::Scene — the one data structure everything downstream consumes: cubic Bézier paths with their
+// paints, in paint order, in canvas pixels (x right, y down, origin at the canvas' top-left corner).
+#pragma once
+
+#include <cmath>
+#include <cstddef>
+#include <string>
+#include <vector>
+
+namespace aniclipart::svg {
+
+/// A point or vector in canvas pixels.
+struct Vec2 {
+  double x = 0, y = 0;
+};
+inline Vec2 operator+(Vec2 a, Vec2 b) { return {a.x + b.x, a.y + b.y}; }
+inline Vec2 operator-(Vec2 a, Vec2 b) { return {a.x - b.x, a.y - b.y}; }
+inline Vec2 operator*(double s, Vec2 a) { return {s * a.x, s * a.y}; }
+inline bool operator==(Vec2 a, Vec2 b) { return a.x == b.x && a.y == b.y; }
+inline bool operator!=(Vec2 a, Vec2 b) { return !(a == b); }
+inline double dot(Vec2 a, Vec2 b) { return a.x * b.x + a.y * b.y; }
+inline double cross(Vec2 a, Vec2 b) { return a.x * b.y - a.y * b.x; }
+inline double length(Vec2 a) { return std::hypot(a.x, a.y); }
+
+/// 2-D affine map in SVG's matrix(a b c d e f) order: x' = a x + c y + e, y' = b x + d y + f.
+struct Affine {
+  double a = 1, b = 0, c = 0, d = 1, e = 0, f = 0;
+
+  Vec2 apply(Vec2 p) const { return {a * p.x + c * p.y + e, b * p.x + d * p.y + f}; }
+  /// Applies only the linear part (for vectors).
+  Vec2 apply_linear(Vec2 v) const { return {a * v.x + c * v.y, b * v.x + d * v.y}; }
+  double det() const { return a * d - b * c; }
+  /// this ∘ rhs: first rhs, then this.
+  Affine operator*(const Affine& r) const {
+    return {a * r.a + c * r.b, b * r.a + d * r.b, a * r.c + c * r.d,
+            b * r.c + d * r.d, a * r.e + c * r.f + e, b * r.e + d * r.f + f};
+  }
+  /// Inverse; the caller checks det() != 0 first.
+  Affine inverse() const {
+    const double k = 1.0 / det();
+    return {d * k, -b * k, -c * k, a * k, (c * f - d * e) * k, (b * e - a * f) * k};
+  }
+  static Affine translate(double tx, double ty) { return {1, 0, 0, 1, tx, ty}; }
+  static Affine scale(double sx, double sy) { return {sx, 0, 0, sy, 0, 0}; }
+  bool operator==(const Affine& o) const {
+    return a == o.a && b == o.b && c == o.c && d == o.d && e == o.e && f == o.f;
+  }
+};
+
+/// sRGB colour with straight (not premultiplied) alpha, every channel in [0, 1].
+struct Rgba {
+  float r = 0, g = 0, b = 0, a = 1;
+  bool operator==(const Rgba& o) const { return r == o.r && g == o.g && b == o.b && a == o.a; }
+};
+
+enum class Spread { Pad, Reflect, Repeat };
+
+/// One gradient stop; `color.a` already includes stop-opacity.
+struct GradientStop {
+  double offset = 0;  ///< in [0, 1], non-decreasing along the stop list
+  Rgba color;
+  bool operator==(const GradientStop& o) const { return offset == o.offset && color == o.color; }
+};
+
+/// A linear or radial gradient, resolved: href inheritance applied, objectBoundingBox units and
+/// gradientTransform folded into `to_canvas`.
+struct Gradient {
+  enum class Type { Linear, Radial };
+  Type type = Type::Linear;
+  std::string id;            ///< source element id, for diagnostics and the SVG writer
+  Vec2 p0, p1;               ///< linear: start and end point (x1,y1)-(x2,y2), gradient space
+  Vec2 center, focal;        ///< radial: (cx,cy) and (fx,fy), gradient space
+  double radius = 0;         ///< radial: r, gradient space
+  double focal_radius = 0;   ///< radial: fr (SVG 2), gradient space
+  Affine to_canvas;          ///< gradient space → canvas pixels
+  Spread spread = Spread::Pad;
+  std::vector<GradientStop> stops;  ///< at least one stop
+};
+
+/// How a fill or stroke is painted.
+struct Paint {
+  enum class Kind { None, Solid, Gradient };
+  Kind kind = Kind::None;
+  Rgba color;          ///< Kind::Solid
+  Gradient gradient;   ///< Kind::Gradient
+  float opacity = 1;   ///< fill-opacity or stroke-opacity, in [0, 1]
+  bool visible() const { return kind != Kind::None && opacity > 0; }
+};
+
+enum class FillRule { NonZero, EvenOdd };
+enum class LineCap { Butt, Round, Square };
+enum class LineJoin { Miter, Round, Bevel };
+
+/// Stroke geometry, in canvas pixels (the element's transform scale folded in).
+struct StrokeStyle {
+  double width = 1;
+  LineCap cap = LineCap::Butt;
+  LineJoin join = LineJoin::Miter;
+  double miter_limit = 4;
+  std::vector<double> dashes;  ///< stroke-dasharray in canvas pixels (empty: solid)
+  double dash_offset = 0;
+};
+
+/// One subpath: a chain of cubic Bézier segments.
+/// `points` = [P0, C0a, C0b, P1, C1a, C1b, P2, …]: 1 + 3·n points for n segments, canvas pixels.
+/// A closed contour ends where it starts only if the source drew the closing segment; `closed`
+/// says whether the subpath was closed (Z), which implies a straight closing segment when the last
+/// point differs from the first.
+struct Contour {
+  std::vector<Vec2> points;
+  bool closed = false;
+  size_t segment_count() const { return points.empty() ? 0 : (points.size() - 1) / 3; }
+};
+
+/// A group whose opacity is below 1: its paths are composited together, then faded as one.
+struct OpacityGroup {
+  std::string id;
+  float opacity = 1;
+  int parent = -1;  ///< enclosing opacity group, or -1
+};
+
+/// One painted element: an SVG shape (path, rect, circle, …) resolved to cubic contours.
+struct Path {
+  std::string id;                   ///< source element id ("" when it has none)
+  std::string element;              ///< source element name: "path", "rect", "circle", …
+  std::vector<std::string> groups;  ///< ids of the enclosing <g>/<use>/<symbol>, outermost first ("" for id-less)
+  std::vector<Contour> contours;
+  Paint fill;
+  FillRule fill_rule = FillRule::NonZero;
+  Paint stroke;
+  StrokeStyle stroke_style;
+  float opacity = 1;          ///< the element's own `opacity` (fill and stroke faded together)
+  int opacity_group = -1;     ///< innermost enclosing OpacityGroup, or -1
+  size_t point_count() const {
+    size_t n = 0;
+    for (const auto& c : contours) n += c.points.size();
+    return n;
+  }
+};
+
+/// A whole clipart: paths in paint order (paths[0] is painted first).
+struct Scene {
+  double width = 0, height = 0;       ///< canvas size in pixels (not rounded)
+  std::vector<Path> paths;
+  std::vector<OpacityGroup> opacity_groups;
+  std::vector<std::string> warnings;  ///< one line per unsupported feature kind met, naming it
+};
+
+}  // namespace aniclipart::svg

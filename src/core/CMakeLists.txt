@@ -1,0 +1,3 @@
+aniclipart_add_module(core
+  SOURCES atomic_file.cpp progress.cpp
+  PUBLIC_DEPS Threads::Threads)
