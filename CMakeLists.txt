@@ -16,6 +16,7 @@ option(ANICLIPART_BUILD_BENCH "Build the Google Benchmark benchmarks" ON)
 option(ANICLIPART_BUILD_FUZZ "Build libFuzzer targets (needs clang)" OFF)
 option(ANICLIPART_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(ANICLIPART_USE_CCACHE "Use ccache when available" ON)
+set(ANICLIPART_ONLY_MODULES "" CACHE STRING "Developer builds: build only these modules (;-list), e.g. core;raster")
 option(ANICLIPART_USE_PCH "Use precompiled headers for the LibTorch-heavy targets" ON)
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)

@@ -1,0 +1,27 @@
+// PNG files (libpng): 8-bit straight RGBA in, 8-bit straight RGBA out.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace aniclipart::imageio {
+
+/// An 8-bit image with straight (not premultiplied) alpha, row-major, 4 bytes per pixel (RGBA).
+struct ImageRgba8 {
+  int width = 0, height = 0;
+  std::vector<uint8_t> pixels;  ///< width·height·4 bytes
+};
+
+/// Encodes `image` as PNG bytes (RGBA, 8 bits per channel).
+std::string encode_png(const ImageRgba8& image);
+
+/// Writes `image` to `path` atomically (temporary file, then rename). Throws Error(BadInput) naming
+/// the path if it cannot be written.
+void write_png(const std::string& path, const ImageRgba8& image);
+
+/// Reads any PNG (gray, palette, 16-bit, with or without alpha) as 8-bit RGBA. Throws
+/// Error(BadInput) naming the file when it is missing or not a valid PNG.
+ImageRgba8 read_png(const std::string& path);
+
+}  // namespace aniclipart::imageio

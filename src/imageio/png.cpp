@@ -1,0 +1,98 @@
+#include "aniclipart/imageio/png.h"
+
+#include <png.h>
+
+#include <csetjmp>
+#include <cstring>
+
+#include "aniclipart/core/atomic_file.h"
+#include "aniclipart/core/error.h"
+
+namespace aniclipart::imageio {
+namespace {
+
+void write_to_string(png_structp png, png_bytep data, png_size_t n) {
+  auto* out = static_cast<std::string*>(png_get_io_ptr(png));
+  out->append(reinterpret_cast<const char*>(data), n);
+}
+void flush_nothing(png_structp) {}
+
+struct ReadCursor {
+  const std::string* bytes;
+  size_t pos;
+};
+void read_from_string(png_structp png, png_bytep data, png_size_t n) {
+  auto* c = static_cast<ReadCursor*>(png_get_io_ptr(png));
+  if (c->pos + n > c->bytes->size()) png_error(png, "truncated PNG data");
+  std::memcpy(data, c->bytes->data() + c->pos, n);
+  c->pos += n;
+}
+
+}  // namespace
+
+std::string encode_png(const ImageRgba8& image) {
+  ANICLIPART_CHECK(image.width > 0 && image.height > 0 &&
+                       image.pixels.size() == static_cast<size_t>(image.width) * image.height * 4,
+                   "image must be width·height·4 bytes with a positive size");
+  std::string out;
+  png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
+  png_infop info = png ? png_create_info_struct(png) : nullptr;
+  if (!png || !info) {
+    png_destroy_write_struct(&png, &info);
+    throw Error(ErrorKind::Internal, "libpng: out of memory");
+  }
+  if (setjmp(png_jmpbuf(png))) {
+    png_destroy_write_struct(&png, &info);
+    throw Error(ErrorKind::Internal, "libpng: encoding failed");
+  }
+  png_set_write_fn(png, &out, write_to_string, flush_nothing);
+  png_set_IHDR(png, info, image.width, image.height, 8, PNG_COLOR_TYPE_RGB_ALPHA, PNG_INTERLACE_NONE,
+               PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
+  png_write_info(png, info);
+  for (int y = 0; y < image.height; ++y)
+    png_write_row(png, const_cast<png_bytep>(image.pixels.data() + static_cast<size_t>(y) * image.width * 4));
+  png_write_end(png, nullptr);
+  png_destroy_write_struct(&png, &info);
+  return out;
+}
+
+void write_png(const std::string& path, const ImageRgba8& image) { core::write_file_atomic(path, encode_png(image)); }
+
+ImageRgba8 read_png(const std::string& path) {
+  const std::string bytes = core::read_file(path);
+  if (bytes.size() < 8 || png_sig_cmp(reinterpret_cast<png_const_bytep>(bytes.data()), 0, 8) != 0)
+    throw input_error(path, "not a PNG file");
+  png_structp png = png_create_read_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
+  png_infop info = png ? png_create_info_struct(png) : nullptr;
+  if (!png || !info) {
+    png_destroy_read_struct(&png, &info, nullptr);
+    throw Error(ErrorKind::Internal, "libpng: out of memory");
+  }
+  ImageRgba8 img;
+  std::vector<png_bytep> rows;
+  ReadCursor cursor{&bytes, 0};
+  if (setjmp(png_jmpbuf(png))) {
+    png_destroy_read_struct(&png, &info, nullptr);
+    throw input_error(path, "corrupt PNG file");
+  }
+  png_set_read_fn(png, &cursor, read_from_string);
+  png_set_user_limits(png, 1 << 15, 1 << 15);
+  png_read_info(png, info);
+  png_set_expand(png);
+  png_set_strip_16(png);
+  png_set_gray_to_rgb(png);
+  png_set_add_alpha(png, 0xff, PNG_FILLER_AFTER);
+  png_set_interlace_handling(png);
+  png_read_update_info(png, info);
+  img.width = static_cast<int>(png_get_image_width(png, info));
+  img.height = static_cast<int>(png_get_image_height(png, info));
+  img.pixels.resize(static_cast<size_t>(img.width) * img.height * 4);
+  rows.resize(img.height);
+  for (int y = 0; y < img.height; ++y) rows[y] = img.pixels.data() + static_cast<size_t>(y) * img.width * 4;
+  png_read_image(png, rows.data());
+  png_read_end(png, nullptr);
+  png_destroy_read_struct(&png, &info, nullptr);
+  return img;
+}
+
+}  // namespace aniclipart::imageio

@@ -1,0 +1,8 @@
+aniclipart_add_module(raster
+  SOURCES
+    flatten.cpp
+    stroke_outline.cpp
+    paint_kernel.cpp
+    render_cpu.cpp
+  PUBLIC_DEPS aniclipart::core aniclipart_torch
+  PCH_TORCH)
