@@ -1,0 +1,69 @@
+// The UNet3D's down, mid and up blocks (diffusers CrossAttnDownBlock3D / DownBlock3D,
+// UNetMidBlock3DCrossAttn, CrossAttnUpBlock3D / UpBlock3D; t2v-networks.md §2.3). Each layer j is
+// resnets.j → temp_convs.j [→ attentions.j → temp_attentions.j]. Frames are batch-major: N = B·F.
+#pragma once
+
+#include <vector>
+
+#include "aniclipart/models/unet3d/resnet.h"
+#include "aniclipart/models/unet3d/transformer.h"
+
+namespace aniclipart::models {
+
+/// Settings every 3-D block shares.
+struct Block3DOptions {
+  int64_t temb_channels = 1280;      ///< time-embedding width
+  int64_t groups = 32;               ///< norm_num_groups
+  double eps = 1e-5;                 ///< resnet GroupNorm eps (norm_eps)
+  int64_t head_dim = 64;             ///< channels per attention head (diffusers' attention_head_dim)
+  int64_t cross_attention_dim = 1024;
+  at::TensorOptions tensor_options;  ///< dtype/device of the parameters
+};
+
+/// CrossAttnDownBlock3D (with_attention) or DownBlock3D.
+struct DownBlock3DImpl : torch::nn::Module {
+  DownBlock3DImpl(int64_t in_channels, int64_t out_channels, int64_t num_layers, bool with_attention,
+                  bool add_downsample, int64_t downsample_padding, const Block3DOptions& o);
+  /// x [N, in, H, W], temb [N, temb], context [N, S, cross] (unused without attention) →
+  /// [N, out, H', W'] (H' = H/2 with a downsampler). Appends each layer's output, and the
+  /// downsampler's, to `skips`.
+  at::Tensor forward(at::Tensor x, const at::Tensor& temb, const at::Tensor& context, int64_t num_frames,
+                     std::vector<at::Tensor>& skips);
+  std::vector<ResnetBlock2D> resnets;
+  std::vector<TemporalConvLayer> temp_convs;
+  std::vector<Transformer2DModel> attentions;
+  std::vector<TransformerTemporalModel> temp_attentions;
+  Downsample2D downsampler{nullptr};
+};
+TORCH_MODULE(DownBlock3D);
+
+/// UNetMidBlock3DCrossAttn: resnets.0 → temp_convs.0 → attentions.0 → temp_attentions.0 → resnets.1 → temp_convs.1.
+struct MidBlock3DImpl : torch::nn::Module {
+  MidBlock3DImpl(int64_t channels, double output_scale, const Block3DOptions& o);
+  /// x [N, C, H, W] → [N, C, H, W].
+  at::Tensor forward(at::Tensor x, const at::Tensor& temb, const at::Tensor& context, int64_t num_frames);
+  std::vector<ResnetBlock2D> resnets;
+  std::vector<TemporalConvLayer> temp_convs;
+  std::vector<Transformer2DModel> attentions;
+  std::vector<TransformerTemporalModel> temp_attentions;
+};
+TORCH_MODULE(MidBlock3D);
+
+/// CrossAttnUpBlock3D (with_attention) or UpBlock3D. Resnet j takes cat([x, skip], dim 1):
+/// x has prev_out_channels (j = 0) or out_channels; the skip has in_channels for the last layer, else out_channels.
+struct UpBlock3DImpl : torch::nn::Module {
+  UpBlock3DImpl(int64_t in_channels, int64_t prev_out_channels, int64_t out_channels, int64_t num_layers,
+                bool with_attention, bool add_upsample, const Block3DOptions& o);
+  /// x [N, prev_out, H, W]; pops num_layers tensors from the back of `skips` → [N, out, 2H, 2W] with an
+  /// upsampler (or upsample_size when given), else [N, out, H, W].
+  at::Tensor forward(at::Tensor x, const at::Tensor& temb, const at::Tensor& context, int64_t num_frames,
+                     std::vector<at::Tensor>& skips, c10::optional<std::vector<int64_t>> upsample_size);
+  std::vector<ResnetBlock2D> resnets;
+  std::vector<TemporalConvLayer> temp_convs;
+  std::vector<Transformer2DModel> attentions;
+  std::vector<TransformerTemporalModel> temp_attentions;
+  Upsample2D upsampler{nullptr};
+};
+TORCH_MODULE(UpBlock3D);
+
+}  // namespace aniclipart::models

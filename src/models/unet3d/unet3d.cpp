@@ -1,0 +1,135 @@
+#include "aniclipart/models/unet3d/unet3d.h"
+
+#include <ATen/ATen.h>
+
+#include <torch/nn/modules/container/modulelist.h>
+
+#include <cmath>
+
+#include "aniclipart/core/error.h"
+#include "aniclipart/models/io/weights.h"
+
+namespace aniclipart::models {
+
+at::Tensor timestep_embedding(const at::Tensor& timesteps, int64_t dim, bool flip_sin_to_cos, double freq_shift) {
+  ANICLIPART_CHECK(timesteps.dim() == 1, "timesteps must have shape [B], got ", timesteps.sizes());
+  const int64_t half = dim / 2;
+  const auto f32 = at::TensorOptions().dtype(at::kFloat).device(timesteps.device());
+  at::Tensor exponent = at::arange(0, half, f32) * (-std::log(10000.0));              // [half]
+  exponent = exponent / (static_cast<double>(half) - freq_shift);                     // [half]
+  at::Tensor freqs = at::exp(exponent);                                               // [half]
+  at::Tensor args = timesteps.to(at::kFloat).unsqueeze(1) * freqs.unsqueeze(0);       // [B, half]
+  at::Tensor emb = flip_sin_to_cos ? at::cat({at::cos(args), at::sin(args)}, -1)
+                                   : at::cat({at::sin(args), at::cos(args)}, -1);     // [B, 2·half]
+  if (dim % 2 == 1) emb = at::constant_pad_nd(emb, {0, 1}, 0);                        // [B, dim]
+  return emb;
+}
+
+UNet3DConditionModelImpl::UNet3DConditionModelImpl(const UNet3DConfig& cfg, const at::TensorOptions& options)
+    : config(cfg) {
+  const auto& ch = config.block_out_channels;
+  const int64_t nb = static_cast<int64_t>(ch.size());
+  const int64_t temb = config.time_embed_dim();
+  Block3DOptions o;
+  o.temb_channels = temb;
+  o.groups = config.norm_num_groups;
+  o.eps = config.norm_eps;
+  o.cross_attention_dim = config.cross_attention_dim;
+  o.tensor_options = options;
+
+  conv_in = register_module("conv_in", conv2d(config.in_channels, ch[0], 3, 1, 1, options));
+  time_linear_1 = Linear(ch[0], temb, true, options);
+  time_linear_2 = Linear(temb, temb, true, options);
+  // time_proj has no weights; time_embedding = [linear_1, act, linear_2].
+  register_module("time_embedding", indexed_children({{"linear_1", time_linear_1.ptr()},
+                                                      {"linear_2", time_linear_2.ptr()}}));
+  // transformer_in: always 8 heads of attention_head_dim channels (t2v-networks.md §0.1).
+  transformer_in = register_module(
+      "transformer_in", TransformerTemporalModel(ch[0], 8, config.attention_head_dim[0], config.norm_num_groups, options));
+
+  torch::nn::ModuleList down_list, up_list;
+  int64_t out = ch[0];
+  for (int64_t i = 0; i < nb; ++i) {
+    const int64_t in = out;
+    out = ch[i];
+    o.head_dim = config.attention_head_dim[i];
+    down_blocks.emplace_back(in, out, config.layers_per_block, config.down_block_types[i] == "CrossAttnDownBlock3D",
+                             i != nb - 1, config.downsample_padding, o);
+    down_list->push_back(down_blocks.back().ptr());
+  }
+  register_module("down_blocks", down_list);
+
+  // Up blocks mirror the down blocks: channels and head sizes reversed.
+  out = ch[nb - 1];
+  for (int64_t i = 0; i < nb; ++i) {
+    const int64_t prev = out;
+    out = ch[nb - 1 - i];
+    const int64_t in = ch[std::max<int64_t>(nb - 2 - i, 0)];
+    o.head_dim = config.attention_head_dim[nb - 1 - i];
+    up_blocks.emplace_back(in, prev, out, config.layers_per_block + 1, config.up_block_types[i] == "CrossAttnUpBlock3D",
+                           i != nb - 1, o);
+    up_list->push_back(up_blocks.back().ptr());
+  }
+  register_module("up_blocks", up_list);
+
+  o.head_dim = config.attention_head_dim[nb - 1];
+  mid_block = register_module("mid_block", MidBlock3D(ch[nb - 1], config.mid_block_scale_factor, o));
+  conv_norm_out = register_module("conv_norm_out", GroupNorm(config.norm_num_groups, ch[0], config.norm_eps, options));
+  conv_out = register_module("conv_out", conv2d(ch[0], config.out_channels, 3, 1, 1, options));
+}
+
+at::Tensor UNet3DConditionModelImpl::forward(const at::Tensor& sample, const at::Tensor& timestep,
+                                             const at::Tensor& encoder_hidden_states) {
+  ANICLIPART_CHECK(sample.dim() == 5 && sample.size(1) == config.in_channels, "sample must have shape [B, ",
+                   config.in_channels, ", F, h, w], got ", sample.sizes());
+  const int64_t b = sample.size(0), f = sample.size(2), h = sample.size(3), w = sample.size(4);
+  ANICLIPART_CHECK(encoder_hidden_states.dim() == 3 && encoder_hidden_states.size(0) == b &&
+                       encoder_hidden_states.size(2) == config.cross_attention_dim,
+                   "encoder_hidden_states must have shape [", b, ", S, ", config.cross_attention_dim, "], got ",
+                   encoder_hidden_states.sizes());
+  ANICLIPART_CHECK(timestep.dim() == 0 || (timestep.dim() == 1 && (timestep.size(0) == b || timestep.size(0) == 1)),
+                   "timestep must be 0-d, [1] or [", b, "], got ", timestep.sizes());
+  const auto dtype = conv_in->weight.scalar_type();
+  const int64_t nb = static_cast<int64_t>(down_blocks.size());
+
+  // Upsampling needs explicit sizes when h or w is not a multiple of 2^(number of upsamplers).
+  const int64_t factor = int64_t{1} << (nb - 1);
+  const bool explicit_sizes = h % factor != 0 || w % factor != 0;
+
+  at::Tensor t = timestep.to(sample.device()).reshape({-1}).expand({b});                       // [B]
+  at::Tensor t_emb = timestep_embedding(t, config.block_out_channels[0], config.flip_sin_to_cos,
+                                        config.freq_shift).to(dtype);                           // [B, C0]
+  at::Tensor emb = time_linear_2->forward(at::silu(time_linear_1->forward(t_emb)));             // [B, temb]
+  emb = emb.repeat_interleave(f, 0);                                                            // [B·F, temb]
+  at::Tensor ctx = encoder_hidden_states.repeat_interleave(f, 0);                               // [B·F, S, D]
+
+  at::Tensor x = sample.permute({0, 2, 1, 3, 4}).reshape({b * f, config.in_channels, h, w});    // [B·F, 4, h, w]
+  x = conv_in->forward(x);                                                                      // [B·F, C0, h, w]
+  x = transformer_in->forward(x, f);                                                            // [B·F, C0, h, w]
+
+  std::vector<at::Tensor> skips{x};
+  for (auto& block : down_blocks) x = block->forward(x, emb, ctx, f, skips);                    // [B·F, Ci, h_i, w_i]
+  x = mid_block->forward(x, emb, ctx, f);                                                       // [B·F, Cn, h_n, w_n]
+  for (int64_t i = 0; i < nb; ++i) {
+    c10::optional<std::vector<int64_t>> size;
+    const size_t n_res = up_blocks[i]->resnets.size();
+    if (explicit_sizes && i != nb - 1 && skips.size() > n_res) {
+      const at::Tensor& next = skips[skips.size() - n_res - 1];
+      size = std::vector<int64_t>{next.size(2), next.size(3)};
+    }
+    x = up_blocks[i]->forward(x, emb, ctx, f, skips, size);                                    // [B·F, C, h', w']
+  }
+  x = conv_out->forward(at::silu(conv_norm_out->forward(x)));                                   // [B·F, out, h, w]
+  return x.view({b, f, config.out_channels, h, w}).permute({0, 2, 1, 3, 4}).contiguous();       // [B, out, F, h, w]
+}
+
+UNet3DConditionModel load_unet3d(const std::string& dir, const ModelOptions& options, const std::string& variant) {
+  const UNet3DConfig config = UNet3DConfig::from_file(dir + "/config.json");
+  UNet3DConditionModel model(config, options.tensor_options());
+  const WeightIndex weights = WeightIndex::open(find_weights_file(dir, "diffusion_pytorch_model", variant));
+  load_weights(*model, weights);
+  model->eval();
+  return model;
+}
+
+}  // namespace aniclipart::models
