@@ -1,0 +1,22 @@
+# The models module: weights I/O, tokenizer, text encoder, CLIP/X-CLIP, UNet3D, VAE, schedulers.
+# Builds with LibTorch alone; nlohmann-json is header-only (found as a package, or as a bare include dir).
+if(NOT TARGET nlohmann_json::nlohmann_json)
+  find_package(nlohmann_json 3 QUIET)
+endif()
+if(NOT TARGET nlohmann_json::nlohmann_json)
+  find_path(ANICLIPART_NLOHMANN_INCLUDE nlohmann/json.hpp REQUIRED)
+  add_library(nlohmann_json::nlohmann_json INTERFACE IMPORTED)
+  target_include_directories(nlohmann_json::nlohmann_json INTERFACE ${ANICLIPART_NLOHMANN_INCLUDE})
+endif()
+
+set(models_sources
+  io/safetensors.cpp
+  io/weights.cpp
+  io/model_resolve.cpp
+  nn/layers.cpp
+)
+aniclipart_add_module(models
+  SOURCES ${models_sources}
+  PUBLIC_DEPS aniclipart::core aniclipart_torch
+  PRIVATE_DEPS nlohmann_json::nlohmann_json
+  PCH_TORCH)

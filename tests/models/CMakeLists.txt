@@ -1,0 +1,5 @@
+aniclipart_add_test(models_tests
+  SOURCES
+    safetensors_test.cpp
+    weights_test.cpp
+  DEPS aniclipart::models)
