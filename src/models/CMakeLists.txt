@@ -14,6 +14,13 @@ set(models_sources
   io/weights.cpp
   io/model_resolve.cpp
   nn/layers.cpp
+  unet3d/conv_norm.cpp
+  unet3d/attention.cpp
+  unet3d/resnet.cpp
+  unet3d/transformer.cpp
+  unet3d/blocks.cpp
+  unet3d/unet3d_config.cpp
+  unet3d/unet3d.cpp
 )
 aniclipart_add_module(models
   SOURCES ${models_sources}

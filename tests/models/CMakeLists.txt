@@ -2,4 +2,5 @@ aniclipart_add_test(models_tests
   SOURCES
     safetensors_test.cpp
     weights_test.cpp
+    unet3d_test.cpp
   DEPS aniclipart::models)
