@@ -14,6 +14,8 @@ set(models_sources
   io/weights.cpp
   io/model_resolve.cpp
   nn/layers.cpp
+  text/unicode.cpp
+  text/clip_tokenizer.cpp
   unet3d/conv_norm.cpp
   unet3d/attention.cpp
   unet3d/resnet.cpp

@@ -2,5 +2,6 @@ aniclipart_add_test(models_tests
   SOURCES
     safetensors_test.cpp
     weights_test.cpp
+    clip_tokenizer_test.cpp
     unet3d_test.cpp
   DEPS aniclipart::models)
