@@ -23,6 +23,9 @@ set(models_sources
   unet3d/blocks.cpp
   unet3d/unet3d_config.cpp
   unet3d/unet3d.cpp
+  vae/vae_config.cpp
+  vae/vae_blocks.cpp
+  vae/autoencoder_kl.cpp
 )
 aniclipart_add_module(models
   SOURCES ${models_sources}

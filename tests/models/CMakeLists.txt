@@ -4,4 +4,5 @@ aniclipart_add_test(models_tests
     weights_test.cpp
     clip_tokenizer_test.cpp
     unet3d_test.cpp
+    vae_test.cpp
   DEPS aniclipart::models)
