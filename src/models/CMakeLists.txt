@@ -16,6 +16,9 @@ set(models_sources
   nn/layers.cpp
   text/unicode.cpp
   text/clip_tokenizer.cpp
+  text/clip_text_model.cpp
+  clip/clip_config.cpp
+  clip/clip_layers.cpp
   unet3d/conv_norm.cpp
   unet3d/attention.cpp
   unet3d/resnet.cpp

@@ -3,6 +3,7 @@ aniclipart_add_test(models_tests
     safetensors_test.cpp
     weights_test.cpp
     clip_tokenizer_test.cpp
+    clip_text_model_test.cpp
     unet3d_test.cpp
     vae_test.cpp
   DEPS aniclipart::models)
