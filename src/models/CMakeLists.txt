@@ -29,6 +29,7 @@ set(models_sources
   vae/vae_config.cpp
   vae/vae_blocks.cpp
   vae/autoencoder_kl.cpp
+  scheduler/ddim.cpp
 )
 aniclipart_add_module(models
   SOURCES ${models_sources}

@@ -6,4 +6,5 @@ aniclipart_add_test(models_tests
     clip_text_model_test.cpp
     unet3d_test.cpp
     vae_test.cpp
+    ddim_test.cpp
   DEPS aniclipart::models)
