@@ -30,6 +30,7 @@ set(models_sources
   vae/vae_blocks.cpp
   vae/autoencoder_kl.cpp
   scheduler/ddim.cpp
+  pipeline/text_to_video.cpp
 )
 aniclipart_add_module(models
   SOURCES ${models_sources}

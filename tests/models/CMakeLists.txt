@@ -7,4 +7,5 @@ aniclipart_add_test(models_tests
     unet3d_test.cpp
     vae_test.cpp
     ddim_test.cpp
+    text_to_video_test.cpp
   DEPS aniclipart::models)
