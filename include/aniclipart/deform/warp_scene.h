@@ -1,0 +1,21 @@
+// Writes warped path points back into copies of an svg::Scene, one per frame.
+#pragma once
+
+#include <ATen/core/Tensor.h>
+
+#include <vector>
+
+#include "aniclipart/svg/scene.h"
+
+namespace aniclipart::deform {
+
+/// Number of path points of the scene in binding order (all points of all contours of all paths).
+int64_t scene_point_count(const svg::Scene& scene);
+
+/// For each frame f, a copy of `scene` whose path points are points[f] (in scene order: paths,
+/// contours, points), canvas pixels; paints, structure and everything else unchanged.
+///  points: #Fr by #P by 2 floating, #P = scene_point_count(scene), any device.
+/// Throws aniclipart::Error(Usage) if the shape does not match.
+std::vector<svg::Scene> warp_scene(const svg::Scene& scene, const at::Tensor& points);
+
+}  // namespace aniclipart::deform
