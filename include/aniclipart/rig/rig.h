@@ -1,0 +1,76 @@
+// rig::Rig — the result of rigging a normalized scene: keypoints and bones, one mesh per layer with
+// the keypoints as vertices, and every path point bound to a triangle. Canvas pixels, x right, y down.
+#pragma once
+
+#include <array>
+#include <string>
+#include <vector>
+
+#include "aniclipart/rig/bind_points.h"
+#include "aniclipart/rig/layers.h"
+#include "aniclipart/rig/triangulate.h"
+#include "aniclipart/svg/scene.h"
+
+namespace aniclipart::rig {
+
+/// One layer's mesh and handles.
+struct RigLayer {
+  std::string name;
+  std::vector<int> paths;              ///< indices into the scene's paths, ascending
+  std::vector<int> keypoint_indices;   ///< indices into Rig::keypoints used as this layer's handles
+  std::vector<int> keypoint_vertices;  ///< mesh vertex of each of those keypoints
+  Mesh mesh;
+};
+
+struct Rig {
+  double width = 0, height = 0;                 ///< canvas size
+  std::vector<svg::Vec2> keypoints;             ///< #K by 2
+  std::vector<std::array<int, 2>> bones;        ///< #B by 2
+  double min_angle = 20, max_area = 30;         ///< the mesh quality bounds asked for
+  bool automatic = true;                        ///< keypoints detected (true) or given (false)
+  bool subdivided = false;                      ///< path segments were split at mesh edges
+  std::vector<RigLayer> layers;                 ///< at least one
+  std::vector<svg::Contour> contours;           ///< the bound contours, all paths in order (after subdivision)
+  std::vector<int> contour_path;                ///< path index of each contour
+  std::vector<PointBinding> bindings;           ///< one per point of `contours`, in order
+  std::vector<std::string> warnings;            ///< repairs made, one line each
+};
+
+struct RigOptions {
+  double rho = 0.75;             ///< short-edge collapse factor (× mean bone length)
+  int collapse_rounds = 10;      ///< at most this many collapse rounds
+  double min_angle = 20;         ///< mesh minimum angle, degrees
+  double max_area = 30;          ///< mesh maximum triangle area, canvas px²
+  double raster_scale = 2;       ///< silhouette rendered at this × the canvas
+  double skeleton_epsilon = 2.5; ///< Douglas–Peucker ε for the skeleton outline, canvas px (official: 5 at 512)
+  double mesh_epsilon = 0.5;     ///< Douglas–Peucker ε for the mesh outline, canvas px (official: 1 at 512)
+  double min_region_area = 4;    ///< silhouette regions and holes smaller than this (px²) get no skeleton / are filled
+  double keypoint_tolerance = 3; ///< given keypoints up to this far outside the silhouette are enclosed (px)
+  int max_keypoints = 60;        ///< automatic rigs: ρ is raised until K ≤ this
+  bool subdivide = false;        ///< split path segments at mesh edges before binding
+};
+
+/// Given keypoints (instead of automatic detection): positions, bones, and optionally layers.
+struct KeypointInput {
+  std::vector<svg::Vec2> keypoints;       ///< #K by 2, canvas pixels
+  std::vector<std::array<int, 2>> bones;  ///< #B by 2 (may be empty)
+};
+
+/// Rigs `scene` (normalized: canvas pixels). `keypoints` null → automatic keypoints (straight
+/// skeleton + collapse, every silhouette region rigged). `layers` empty → one layer with all paths;
+/// otherwise each layer is outlined, meshed and bound on its own (layers without keypoint indices
+/// get their keypoints detected, or, with given keypoints, those inside their outline).
+/// Throws input_error(source, …) for empty silhouettes, keypoints outside the shape, coinciding
+/// keypoints, bad bone indices, bad layers; never returns a rig with an unbound point.
+Rig rig_scene(const svg::Scene& scene, const RigOptions& options, const KeypointInput* keypoints = nullptr,
+              const std::vector<LayerSpec>& layers = {}, const std::string& source = "");
+
+/// Automatic keypoints and bones of the given paths (empty = all), without meshing.
+/// Each silhouette region with a skeleton contributes its collapsed skeleton; regions without one
+/// (too small or degenerate) get three points on their long axis.
+KeypointInput detect_keypoints(const svg::Scene& scene, const std::vector<int>& paths, const RigOptions& options);
+
+/// All points of the given contours, flattened in order (#P by 2).
+std::vector<svg::Vec2> contour_points(const std::vector<svg::Contour>& contours);
+
+}  // namespace aniclipart::rig

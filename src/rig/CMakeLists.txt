@@ -1,0 +1,22 @@
+find_package(CGAL REQUIRED)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc)
+set(_rig_svg_dep)
+if(TARGET aniclipart::svg)
+  set(_rig_svg_dep aniclipart::svg)
+endif()
+aniclipart_add_module(rig
+  SOURCES
+    outline.cpp
+    silhouette.cpp
+    straight_skeleton.cpp
+    keypoint_collapse.cpp
+    keypoint_files.cpp
+    triangulate.cpp
+    bind_points.cpp
+    layers.cpp
+    rig.cpp
+    rig_json.cpp
+    overlay.cpp
+  PUBLIC_DEPS aniclipart::core aniclipart::raster
+  PRIVATE_DEPS ${_rig_svg_dep} aniclipart::imageio CGAL::CGAL ${OpenCV_LIBS} nlohmann_json::nlohmann_json pugixml::pugixml)
+target_include_directories(aniclipart_rig SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})

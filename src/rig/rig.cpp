@@ -1,0 +1,340 @@
+// The rigging pipeline: silhouette → keypoints (given or straight skeleton + collapse) → grown mesh
+// outline → quality mesh with keypoints as vertices → bound path points, per layer.
+#include "aniclipart/rig/rig.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "aniclipart/core/error.h"
+#include "aniclipart/rig/keypoint_collapse.h"
+#include "aniclipart/rig/silhouette.h"
+#include "aniclipart/rig/straight_skeleton.h"
+
+namespace aniclipart::rig {
+
+namespace {
+
+std::vector<int> all_paths(const svg::Scene& scene) {
+  std::vector<int> v(scene.paths.size());
+  for (size_t i = 0; i < v.size(); ++i) v[i] = static_cast<int>(i);
+  return v;
+}
+
+bool mask_empty(const Mask& m) {
+  return std::none_of(m.pixels.begin(), m.pixels.end(), [](uint8_t v) { return v != 0; });
+}
+
+int polygon_of(const std::vector<OutlinePolygon>& polys, svg::Vec2 p) {
+  for (size_t i = 0; i < polys.size(); ++i)
+    if (point_in_outline(polys[i], p)) return static_cast<int>(i);
+  return -1;
+}
+
+// Three points on the long axis of a region (a, deepest point, b), for regions without a skeleton.
+// Points are picked on a grid of interior samples, so they lie inside and away from the outline.
+std::vector<svg::Vec2> axis_points(const OutlinePolygon& poly, const std::vector<svg::Vec2>& avoid) {
+  double x0 = std::numeric_limits<double>::infinity(), y0 = x0, x1 = -x0, y1 = -x0;
+  for (const auto& p : poly.outer) x0 = std::min(x0, p.x), y0 = std::min(y0, p.y), x1 = std::max(x1, p.x), y1 = std::max(y1, p.y);
+  const double step = std::max(std::max(x1 - x0, y1 - y0) / 24.0, 0.05);
+  struct Sample { svg::Vec2 p; double depth; };
+  std::vector<Sample> samples;
+  for (double y = y0 + step / 2; y < y1; y += step)
+    for (double x = x0 + step / 2; x < x1; x += step) {
+      const svg::Vec2 p{x, y};
+      if (!point_in_outline(poly, p)) continue;
+      bool clash = false;
+      for (const auto& q : avoid) clash = clash || svg::length(p - q) < 1e-3;
+      if (!clash) samples.push_back({p, distance_to_outline(poly, p)});
+    }
+  if (samples.empty()) return {};
+  double deepest = 0;
+  size_t ic = 0;
+  for (size_t i = 0; i < samples.size(); ++i)
+    if (samples[i].depth > deepest) deepest = samples[i].depth, ic = i;
+  std::vector<svg::Vec2> core;
+  for (const auto& s : samples)
+    if (s.depth >= 0.5 * deepest) core.push_back(s.p);
+  const svg::Vec2 c = samples[ic].p;
+  auto farthest = [&](svg::Vec2 from) {
+    svg::Vec2 best = from;
+    double d = 0;
+    for (const auto& p : core)
+      if (svg::length(p - from) > d + 1e-9) d = svg::length(p - from), best = p;
+    return best;
+  };
+  const svg::Vec2 a = farthest(c), b = farthest(a);
+  std::vector<svg::Vec2> out{c};
+  const double min_sep = std::max(step, 0.5);
+  if (svg::length(a - c) > min_sep) out.push_back(a);
+  if (svg::length(b - c) > min_sep && svg::length(b - a) > min_sep) out.push_back(b);
+  return out;
+}
+
+// Appends a star of axis points (centre first) to `kp`, with bones from the centre.
+void append_axis(const OutlinePolygon& poly, KeypointInput& kp) {
+  const auto pts = axis_points(poly, kp.keypoints);
+  if (pts.empty()) return;
+  const int c = static_cast<int>(kp.keypoints.size());
+  kp.keypoints.push_back(pts[0]);
+  for (size_t i = 1; i < pts.size(); ++i) {
+    kp.bones.push_back({c, static_cast<int>(kp.keypoints.size())});
+    kp.keypoints.push_back(pts[i]);
+  }
+}
+
+// Splits the longest bone whose midpoint lies inside the outlines until there are `target` points.
+void split_bones_to(KeypointInput& kp, const std::vector<OutlinePolygon>& polys, size_t target) {
+  while (kp.keypoints.size() < target) {
+    int best = -1;
+    double len = 0;
+    for (size_t b = 0; b < kp.bones.size(); ++b) {
+      const svg::Vec2 p = kp.keypoints[kp.bones[b][0]], q = kp.keypoints[kp.bones[b][1]];
+      const double l = svg::length(p - q);
+      if (l > len && l > 1.0 && polygon_of(polys, 0.5 * (p + q)) >= 0) len = l, best = static_cast<int>(b);
+    }
+    if (best < 0) return;
+    const auto bone = kp.bones[best];
+    const int m = static_cast<int>(kp.keypoints.size());
+    kp.keypoints.push_back(0.5 * (kp.keypoints[bone[0]] + kp.keypoints[bone[1]]));
+    kp.bones[best] = {bone[0], m};
+    kp.bones.push_back({m, bone[1]});
+  }
+}
+
+struct LayerMesh {
+  std::vector<OutlinePolygon> outlines;
+  Mesh mesh;
+  std::vector<int> keypoint_vertices;
+};
+
+// Grows the layer's coverage until every point of `contours` and every keypoint lies strictly inside
+// simple outline rings, then traces it.
+std::vector<OutlinePolygon> grown_outline(const Mask& silhouette, const std::vector<svg::Contour>& contours,
+                                          const std::vector<svg::Vec2>& keypoints, const RigOptions& o,
+                                          const std::string& source) {
+  const std::vector<svg::Vec2> pts = contour_points(contours);
+  Mask base = silhouette;
+  const double eps_px = o.mesh_epsilon * silhouette.scale;
+  cover_points(base, contours, keypoints, 1.0);
+  for (int attempt = 0; attempt < 8; ++attempt) {
+    const int r = static_cast<int>(std::ceil(eps_px)) + 2 + 2 * attempt;
+    const Mask grown = dilate_mask(base, r);
+    std::vector<OutlinePolygon> polys = trace_outlines(grown, o.mesh_epsilon, 0.0, o.min_region_area);
+    bool ok = !polys.empty();
+    for (const auto& p : polys) {
+      ok = ok && ring_is_simple(p.outer);
+      for (const auto& h : p.holes) ok = ok && ring_is_simple(h);
+    }
+    for (size_t i = 0; ok && i < pts.size(); ++i) {
+      const int k = polygon_of(polys, pts[i]);
+      ok = k >= 0 && distance_to_outline(polys[k], pts[i]) > 1e-3;
+    }
+    for (size_t i = 0; ok && i < keypoints.size(); ++i) {
+      const int k = polygon_of(polys, keypoints[i]);
+      ok = k >= 0 && distance_to_outline(polys[k], keypoints[i]) > 1e-3;
+    }
+    if (ok) return polys;
+  }
+  throw input_error(source, "could not grow a simple outline around every path point (self-touching outline?)");
+}
+
+}  // namespace
+
+std::vector<svg::Vec2> contour_points(const std::vector<svg::Contour>& contours) {
+  std::vector<svg::Vec2> pts;
+  for (const auto& c : contours) pts.insert(pts.end(), c.points.begin(), c.points.end());
+  return pts;
+}
+
+KeypointInput detect_keypoints(const svg::Scene& scene, const std::vector<int>& paths, const RigOptions& o) {
+  SilhouetteOptions so;
+  so.scale = o.raster_scale;
+  const Mask mask = render_silhouette(scene, paths, so);
+  KeypointInput kp;
+  if (mask_empty(mask)) return kp;
+  std::vector<OutlinePolygon> outlines =
+      trace_outlines(open_mask(mask, 1), o.skeleton_epsilon, o.min_region_area, o.min_region_area);
+  if (outlines.empty()) outlines = trace_outlines(mask, o.skeleton_epsilon, 0.0, o.min_region_area);
+  SkeletonGraph graph;
+  for (const auto& poly : outlines) {
+    const SkeletonGraph g = interior_skeleton(poly);
+    const int base = static_cast<int>(graph.nodes.size());
+    graph.nodes.insert(graph.nodes.end(), g.nodes.begin(), g.nodes.end());
+    for (const auto& e : g.edges) graph.edges.push_back({e[0] + base, e[1] + base});
+  }
+  SkeletonGraph collapsed;
+  double rho = o.rho;
+  for (int attempt = 0; attempt < 8; ++attempt, rho *= 1.5) {
+    collapsed = collapse_short_edges(graph, rho, o.collapse_rounds);
+    if (static_cast<int>(collapsed.nodes.size()) <= o.max_keypoints) break;
+  }
+  kp.keypoints = collapsed.nodes;
+  kp.bones = collapsed.edges;
+  // Regions whose skeleton gave fewer than two points get points on their long axis.
+  for (const auto& poly : outlines) {
+    int inside = 0;
+    for (const auto& p : kp.keypoints) inside += point_in_outline(poly, p);
+    if (inside < 2 && static_cast<int>(kp.keypoints.size()) + 3 <= std::max(o.max_keypoints, 3)) {
+      // Drop the lone point, if any, so the axis star replaces it.
+      if (inside == 1) {
+        KeypointInput kept;
+        std::vector<int> remap(kp.keypoints.size(), -1);
+        for (size_t i = 0; i < kp.keypoints.size(); ++i)
+          if (!point_in_outline(poly, kp.keypoints[i])) {
+            remap[i] = static_cast<int>(kept.keypoints.size());
+            kept.keypoints.push_back(kp.keypoints[i]);
+          }
+        for (const auto& b : kp.bones)
+          if (remap[b[0]] >= 0 && remap[b[1]] >= 0) kept.bones.push_back({remap[b[0]], remap[b[1]]});
+        kp = kept;
+      }
+      append_axis(poly, kp);
+    }
+  }
+  split_bones_to(kp, outlines, 3);
+  return kp;
+}
+
+Rig rig_scene(const svg::Scene& scene, const RigOptions& o, const KeypointInput* given,
+              const std::vector<LayerSpec>& layer_specs, const std::string& source) {
+  ANICLIPART_CHECK(o.rho >= 0 && o.rho < 10, "rho must be in [0, 10), got ", o.rho);
+  ANICLIPART_CHECK(o.raster_scale >= 0.5 && o.raster_scale <= 8, "raster scale must be in [0.5, 8], got ",
+                   o.raster_scale);
+  if (scene.paths.empty()) throw input_error(source, "the clipart has no paths to rig");
+  if (!(scene.width > 0 && scene.height > 0)) throw input_error(source, "the clipart has no canvas size");
+  std::vector<LayerSpec> specs = layer_specs;
+  if (specs.empty()) specs.push_back({"all", all_paths(scene), {}});
+  check_layers(specs, static_cast<int>(scene.paths.size()),
+               given ? static_cast<int>(given->keypoints.size()) : -1, source);
+  Rig rig;
+  rig.width = scene.width;
+  rig.height = scene.height;
+  rig.min_angle = o.min_angle;
+  rig.max_area = o.max_area;
+  rig.automatic = given == nullptr;
+  rig.subdivided = o.subdivide;
+  if (given) {
+    const int k = static_cast<int>(given->keypoints.size());
+    for (int i = 0; i < k; ++i) {
+      const svg::Vec2 p = given->keypoints[i];
+      if (!std::isfinite(p.x) || !std::isfinite(p.y))
+        throw input_error(source, str_cat("keypoint ", i, " is not a finite point"));
+      for (int j = 0; j < i; ++j)
+        if (svg::length(p - given->keypoints[j]) < 1e-6)
+          throw input_error(source, str_cat("keypoints ", j, " and ", i, " are duplicates at (", p.x, ", ", p.y, ")"));
+    }
+    for (const auto& b : given->bones)
+      if (b[0] < 0 || b[1] < 0 || b[0] >= k || b[1] >= k || b[0] == b[1])
+        throw input_error(source, str_cat("bone (", b[0], ", ", b[1], ") is not a pair of distinct keypoint indices in [0, ",
+                                          k, ")"));
+    rig.keypoints = given->keypoints;
+    rig.bones = given->bones;
+  }
+  SilhouetteOptions so;
+  so.scale = o.raster_scale;
+  std::vector<std::vector<svg::Contour>> path_contours(scene.paths.size());
+  std::vector<std::vector<PointBinding>> path_bindings(scene.paths.size());
+  for (size_t li = 0; li < specs.size(); ++li) {
+    const LayerSpec& spec = specs[li];
+    const std::string where = specs.size() > 1 ? str_cat("layer ", li, " (", spec.name, "): ") : std::string();
+    const Mask mask = render_silhouette(scene, spec.paths, so);
+    if (mask_empty(mask))
+      throw input_error(source, where + "the silhouette is empty: no path has a visible fill or stroke covering half a pixel");
+    RigLayer layer;
+    layer.name = spec.name;
+    layer.paths = spec.paths;
+    // This layer's handles.
+    if (!given) {
+      KeypointInput kp = detect_keypoints(scene, spec.paths, o);
+      if (kp.keypoints.empty()) throw input_error(source, where + "no keypoint could be placed in the silhouette");
+      const int base = static_cast<int>(rig.keypoints.size());
+      for (const auto& p : kp.keypoints) {
+        layer.keypoint_indices.push_back(static_cast<int>(rig.keypoints.size()));
+        rig.keypoints.push_back(p);
+      }
+      for (const auto& b : kp.bones) rig.bones.push_back({b[0] + base, b[1] + base});
+    } else if (!spec.keypoint_indices.empty()) {
+      layer.keypoint_indices = spec.keypoint_indices;
+    } else {
+      for (size_t i = 0; i < rig.keypoints.size(); ++i)
+        if (specs.size() == 1 || distance_to_foreground(mask, rig.keypoints[i]) <= o.keypoint_tolerance)
+          layer.keypoint_indices.push_back(static_cast<int>(i));
+    }
+    std::vector<svg::Vec2> handles;
+    for (int i : layer.keypoint_indices) {
+      const svg::Vec2 p = rig.keypoints[i];
+      if (given) {
+        const double d = distance_to_foreground(mask, p);
+        if (d > o.keypoint_tolerance)
+          throw input_error(source, where + str_cat("keypoint ", i, " at (", p.x, ", ", p.y, ") lies ", d,
+                                                    " px outside the shape (tolerance ", o.keypoint_tolerance, " px)"));
+      }
+      handles.push_back(p);
+    }
+    std::vector<svg::Contour> contours;
+    for (int p : spec.paths) contours.insert(contours.end(), scene.paths[p].contours.begin(), scene.paths[p].contours.end());
+    std::vector<OutlinePolygon> outlines = grown_outline(mask, contours, handles, o, source);
+    // Automatic rigs: every mesh component needs two handles (ARAP's similarity step is singular otherwise).
+    if (!given) {
+      for (const auto& poly : outlines) {
+        int inside = 0;
+        for (const auto& h : handles) inside += point_in_outline(poly, h);
+        if (inside >= 2) continue;
+        KeypointInput extra;
+        extra.keypoints = handles;
+        append_axis(poly, extra);
+        const int base = static_cast<int>(rig.keypoints.size()) - static_cast<int>(handles.size());
+        for (size_t i = handles.size(); i < extra.keypoints.size(); ++i) {
+          layer.keypoint_indices.push_back(static_cast<int>(rig.keypoints.size()));
+          rig.keypoints.push_back(extra.keypoints[i]);
+        }
+        for (const auto& b : extra.bones) rig.bones.push_back({b[0] + base, b[1] + base});
+        handles = extra.keypoints;
+      }
+    } else {
+      for (size_t pi = 0; pi < outlines.size(); ++pi) {
+        int inside = 0;
+        for (const auto& h : handles) inside += point_in_outline(outlines[pi], h);
+        if (inside < 2)
+          rig.warnings.push_back(where + str_cat("mesh part ", pi, " holds ", inside,
+                                                 " keypoint(s); it needs two to be posed rigidly"));
+      }
+    }
+    TriangulateOptions to;
+    to.min_angle = o.min_angle;
+    to.max_area = o.max_area;
+    try {
+      layer.mesh = triangulate_outlines(outlines, handles, to, &layer.keypoint_vertices);
+    } catch (const Error& e) {
+      throw input_error(source, where + e.what());
+    }
+    if (o.subdivide) contours = subdivide_at_mesh_edges(contours, layer.mesh);
+    const std::vector<svg::Vec2> pts = contour_points(contours);
+    const auto binds = bind_points(layer.mesh, pts, static_cast<int>(li));
+    for (size_t i = 0; i < binds.size(); ++i)
+      if (binds[i].triangle < 0)
+        throw Error(ErrorKind::Internal, str_cat(source, ": ", where, "path point (", pts[i].x, ", ", pts[i].y,
+                                                 ") is in no mesh triangle"));
+    // Hand this layer's contours and bindings back to their paths.
+    size_t ci = 0, bi = 0;
+    for (int p : spec.paths) {
+      for (size_t k = 0; k < scene.paths[p].contours.size(); ++k, ++ci) {
+        path_contours[p].push_back(contours[ci]);
+        path_bindings[p].insert(path_bindings[p].end(), binds.begin() + bi, binds.begin() + bi + contours[ci].points.size());
+        bi += contours[ci].points.size();
+      }
+    }
+    rig.layers.push_back(std::move(layer));
+  }
+  for (size_t p = 0; p < scene.paths.size(); ++p) {
+    for (const auto& c : path_contours[p]) {
+      rig.contours.push_back(c);
+      rig.contour_path.push_back(static_cast<int>(p));
+    }
+    rig.bindings.insert(rig.bindings.end(), path_bindings[p].begin(), path_bindings[p].end());
+  }
+  return rig;
+}
+
+}  // namespace aniclipart::rig

@@ -1,0 +1,200 @@
+// Silhouette masks (CPU rasterizer) and their tracing into outline polygons (OpenCV).
+#include "aniclipart/rig/silhouette.h"
+
+#include <ATen/ATen.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <opencv2/core.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "aniclipart/core/error.h"
+#include "aniclipart/raster/render.h"
+
+namespace aniclipart::rig {
+
+namespace {
+
+cv::Mat as_mat(Mask& m) { return cv::Mat(m.height, m.width, CV_8UC1, m.pixels.data()); }
+cv::Mat as_mat(const Mask& m) {
+  return cv::Mat(m.height, m.width, CV_8UC1, const_cast<uint8_t*>(m.pixels.data()));
+}
+
+svg::Paint opaque(const svg::Paint& p) {
+  if (!p.visible()) return svg::Paint{};
+  svg::Paint q;
+  q.kind = svg::Paint::Kind::Solid;
+  q.color = {0, 0, 0, 1};
+  q.opacity = 1;
+  return q;
+}
+
+std::vector<svg::Vec2> to_canvas_ring(const Mask& mask, const std::vector<cv::Point>& pts) {
+  std::vector<svg::Vec2> ring;
+  ring.reserve(pts.size());
+  for (const auto& p : pts) {
+    const svg::Vec2 q = mask.to_canvas(p.x + 0.5, p.y + 0.5);
+    if (!ring.empty() && ring.back() == q) continue;
+    ring.push_back(q);
+  }
+  while (ring.size() > 1 && ring.front() == ring.back()) ring.pop_back();
+  return ring;
+}
+
+// Simplifies one contour with decreasing epsilon until the ring is simple (or the raw contour is reached).
+std::vector<svg::Vec2> simplify_ring(const Mask& mask, const std::vector<cv::Point>& contour, double eps_px) {
+  std::vector<svg::Vec2> best;
+  for (double eps = eps_px;; eps *= 0.5) {
+    std::vector<cv::Point> approx;
+    if (eps >= 0.25)
+      cv::approxPolyDP(contour, approx, eps, true);
+    else
+      approx = contour;
+    std::vector<svg::Vec2> ring = to_canvas_ring(mask, approx);
+    if (ring.size() >= 3 && ring_is_simple(ring)) return ring;
+    if (best.empty()) best = ring;
+    if (eps < 0.25) break;
+  }
+  return best;
+}
+
+}  // namespace
+
+Mask render_silhouette(const svg::Scene& scene, const std::vector<int>& paths, const SilhouetteOptions& options) {
+  ANICLIPART_CHECK(options.scale > 0 && std::isfinite(options.scale), "scale must be positive, got ", options.scale);
+  ANICLIPART_CHECK(scene.width > 0 && scene.height > 0, "scene has no canvas size");
+  svg::Scene s;
+  s.width = scene.width;
+  s.height = scene.height;
+  std::vector<int> chosen = paths;
+  if (chosen.empty())
+    for (size_t i = 0; i < scene.paths.size(); ++i) chosen.push_back(static_cast<int>(i));
+  double x0 = 0, y0 = 0, x1 = scene.width, y1 = scene.height;
+  for (int i : chosen) {
+    ANICLIPART_CHECK(i >= 0 && i < static_cast<int>(scene.paths.size()), "path index ", i, " out of range");
+    svg::Path p = scene.paths[i];
+    p.fill = opaque(p.fill);
+    p.stroke = opaque(p.stroke);
+    p.opacity = 1;
+    p.opacity_group = -1;
+    for (const auto& c : p.contours)
+      for (const auto& q : c.points) {
+        if (!std::isfinite(q.x) || !std::isfinite(q.y)) continue;
+        x0 = std::min(x0, q.x), y0 = std::min(y0, q.y), x1 = std::max(x1, q.x), y1 = std::max(y1, q.y);
+      }
+    s.paths.push_back(std::move(p));
+  }
+  x0 -= options.margin, y0 -= options.margin, x1 += options.margin, y1 += options.margin;
+  Mask mask;
+  mask.scale = std::min(options.scale, 4096.0 / std::max(x1 - x0, y1 - y0));
+  mask.offset_x = std::round(-x0 * mask.scale);
+  mask.offset_y = std::round(-y0 * mask.scale);
+  mask.width = static_cast<int>(std::ceil((x1 - x0) * mask.scale)) + 1;
+  mask.height = static_cast<int>(std::ceil((y1 - y0) * mask.scale)) + 1;
+  raster::RenderOptions ro;
+  ro.width = mask.width;
+  ro.height = mask.height;
+  ro.view = svg::Affine::translate(mask.offset_x, mask.offset_y) * svg::Affine::scale(mask.scale, mask.scale);
+  const at::Tensor img = raster::render_scene(s, ro);
+  const at::Tensor alpha = img.select(2, 3).contiguous();
+  const float* a = alpha.data_ptr<float>();
+  mask.pixels.resize(static_cast<size_t>(mask.width) * mask.height);
+  const float thr = static_cast<float>(options.threshold);
+  for (size_t i = 0; i < mask.pixels.size(); ++i) mask.pixels[i] = a[i] > thr ? 255 : 0;
+  // Keep a one-pixel empty frame so contours never run along the image border.
+  for (int x = 0; x < mask.width; ++x) mask.pixels[x] = mask.pixels[static_cast<size_t>(mask.height - 1) * mask.width + x] = 0;
+  for (int y = 0; y < mask.height; ++y) mask.pixels[static_cast<size_t>(y) * mask.width] = mask.pixels[static_cast<size_t>(y) * mask.width + mask.width - 1] = 0;
+  return mask;
+}
+
+std::vector<OutlinePolygon> trace_outlines(const Mask& mask, double epsilon, double min_region_area,
+                                           double min_hole_area) {
+  std::vector<std::vector<cv::Point>> contours;
+  std::vector<cv::Vec4i> hier;
+  cv::Mat m = as_mat(mask).clone();
+  cv::findContours(m, contours, hier, cv::RETR_CCOMP, cv::CHAIN_APPROX_NONE);
+  const double eps_px = epsilon * mask.scale;
+  const double area_px = min_region_area * mask.scale * mask.scale;
+  const double hole_px = min_hole_area * mask.scale * mask.scale;
+  std::vector<OutlinePolygon> out;
+  for (size_t i = 0; i < contours.size(); ++i) {
+    if (hier[i][3] >= 0) continue;  // a hole: handled with its parent
+    // The traced ring runs through pixel centres, half a pixel inside the region: add that back.
+    if (std::abs(cv::contourArea(contours[i])) + 0.5 * cv::arcLength(contours[i], true) < area_px) continue;
+    OutlinePolygon poly;
+    poly.outer = simplify_ring(mask, contours[i], eps_px);
+    if (poly.outer.size() < 3 || std::abs(signed_area(poly.outer)) * mask.scale * mask.scale < 0.25) continue;
+    if (signed_area(poly.outer) < 0) std::reverse(poly.outer.begin(), poly.outer.end());
+    for (int h = hier[i][2]; h >= 0; h = hier[h][0]) {
+      if (std::abs(cv::contourArea(contours[h])) < hole_px) continue;
+      std::vector<svg::Vec2> hole = simplify_ring(mask, contours[h], eps_px);
+      if (hole.size() < 3 || std::abs(signed_area(hole)) * mask.scale * mask.scale < 0.5) continue;
+      if (signed_area(hole) > 0) std::reverse(hole.begin(), hole.end());
+      poly.holes.push_back(std::move(hole));
+    }
+    out.push_back(std::move(poly));
+  }
+  return out;
+}
+
+Mask open_mask(const Mask& mask, int radius) {
+  Mask r = mask;
+  if (radius <= 0) return r;
+  cv::Mat src = as_mat(mask), dst = as_mat(r);
+  cv::morphologyEx(src, dst, cv::MORPH_OPEN,
+                   cv::getStructuringElement(cv::MORPH_RECT, cv::Size(2 * radius + 1, 2 * radius + 1)));
+  return r;
+}
+
+Mask dilate_mask(const Mask& mask, int radius) {
+  Mask r = mask;
+  if (radius <= 0) return r;
+  cv::Mat src = as_mat(mask), dst = as_mat(r);
+  cv::dilate(src, dst, cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(2 * radius + 1, 2 * radius + 1)));
+  // Keep the empty frame.
+  for (int x = 0; x < r.width; ++x) r.pixels[x] = r.pixels[static_cast<size_t>(r.height - 1) * r.width + x] = 0;
+  for (int y = 0; y < r.height; ++y) r.pixels[static_cast<size_t>(y) * r.width] = r.pixels[static_cast<size_t>(y) * r.width + r.width - 1] = 0;
+  return r;
+}
+
+void cover_points(Mask& mask, const std::vector<svg::Contour>& contours, const std::vector<svg::Vec2>& points,
+                  double radius) {
+  cv::Mat m = as_mat(mask);
+  constexpr int kShift = 4;  // sub-pixel precision of the drawing calls
+  const double f = 1 << kShift;
+  auto px = [&](svg::Vec2 p) {
+    const svg::Vec2 q = mask.to_mask(p);
+    // Mask pixel (c, r) has its centre at c + ½; OpenCV draws at integer centres.
+    return cv::Point(static_cast<int>(std::lround((q.x - 0.5) * f)), static_cast<int>(std::lround((q.y - 0.5) * f)));
+  };
+  for (const auto& c : contours) {
+    if (c.points.size() == 1) cv::circle(m, px(c.points[0]), 0, cv::Scalar(255), cv::FILLED, cv::LINE_8, kShift);
+    for (size_t s = 0; s + 3 < c.points.size(); s += 3) {
+      std::vector<cv::Point> quad{px(c.points[s]), px(c.points[s + 1]), px(c.points[s + 2]), px(c.points[s + 3])};
+      std::vector<cv::Point> hull;
+      cv::convexHull(quad, hull);
+      cv::fillConvexPoly(m, hull, cv::Scalar(255), cv::LINE_8, kShift);
+      cv::polylines(m, hull, true, cv::Scalar(255), 1, cv::LINE_8, kShift);
+    }
+    if (c.closed && c.points.size() > 1 && c.points.back() != c.points.front())
+      cv::line(m, px(c.points.back()), px(c.points.front()), cv::Scalar(255), 1, cv::LINE_8, kShift);
+  }
+  const int r = std::max(0, static_cast<int>(std::lround(radius * f)));
+  for (const auto& p : points) cv::circle(m, px(p), r, cv::Scalar(255), cv::FILLED, cv::LINE_8, kShift);
+}
+
+double distance_to_foreground(const Mask& mask, svg::Vec2 p) {
+  const svg::Vec2 q = mask.to_mask(p);
+  const int c = static_cast<int>(std::floor(q.x)), r = static_cast<int>(std::floor(q.y));
+  if (c >= 0 && r >= 0 && c < mask.width && r < mask.height && mask.pixels[static_cast<size_t>(r) * mask.width + c])
+    return 0;
+  double best = std::numeric_limits<double>::infinity();
+  for (int y = 0; y < mask.height; ++y)
+    for (int x = 0; x < mask.width; ++x)
+      if (mask.pixels[static_cast<size_t>(y) * mask.width + x])
+        best = std::min(best, std::hypot(x + 0.5 - q.x, y + 0.5 - q.y));
+  return best / mask.scale;
+}
+
+}  // namespace aniclipart::rig
