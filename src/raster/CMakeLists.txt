@@ -4,5 +4,8 @@ aniclipart_add_module(raster
     stroke_outline.cpp
     paint_kernel.cpp
     render_cpu.cpp
+    layer_geometry.cpp
+    rasterize_cpu.cpp
+    rasterize.cpp
   PUBLIC_DEPS aniclipart::core aniclipart_torch
   PCH_TORCH)

@@ -117,3 +117,60 @@ ANICLIPART_HD inline void resolve_row(T* row, int w, bool evenodd) {
 }
 
 }  // namespace aniclipart::raster
+
+namespace aniclipart::raster {
+
+/// Calls visit(cx, row, s0, s1) for every grid cell the edge a→b (absolute pixel coordinates)
+/// passes through, with [s0, s1] ⊂ [0, 1] the edge's parameter interval inside that cell. Pieces
+/// outside the grid (left, right, above, below) are not visited: moving them does not change the
+/// coverage of any cell (left of the grid the cover is clamped, elsewhere it is dropped).
+/// Horizontal edges are visited too (their motion changes the area even though they add no cover).
+template <typename T, typename Visit>
+ANICLIPART_HD inline void walk_edge_cells(const CoverageGrid<T>& g, T ax, T ay, T bx, T by, Visit&& visit) {
+  ax -= T(g.x0);
+  bx -= T(g.x0);
+  ay -= T(g.y0);
+  by -= T(g.y0);
+  const T dx = bx - ax, dy = by - ay;
+  // Parameter range inside the grid box [0, w] × [0, h].
+  T s_lo = T(0), s_hi = T(1);
+  auto clip = [&](T p0, T d, T lo, T hi) {
+    if (d == T(0)) {
+      if (p0 < lo || p0 > hi) s_hi = T(-1);
+      return;
+    }
+    T t0 = (lo - p0) / d, t1 = (hi - p0) / d;
+    if (t0 > t1) { T t = t0; t0 = t1; t1 = t; }
+    if (t0 > s_lo) s_lo = t0;
+    if (t1 < s_hi) s_hi = t1;
+  };
+  clip(ax, dx, T(0), T(g.w));
+  clip(ay, dy, T(0), T(g.h));
+  if (!(s_hi > s_lo)) return;
+  // Walk the crossings of integer x and y lines in increasing s.
+  const T inv_dx = dx != T(0) ? T(1) / dx : T(0), inv_dy = dy != T(0) ? T(1) / dy : T(0);
+  const int step_x = dx > T(0) ? 1 : -1, step_y = dy > T(0) ? 1 : -1;
+  T s = s_lo;
+  const T xs = ax + dx * s, ys = ay + dy * s;
+  // Next integer line strictly beyond the start in the direction of travel.
+  T next_x = dx > T(0) ? std::floor(xs) + T(1) : std::ceil(xs) - T(1);
+  T next_y = dy > T(0) ? std::floor(ys) + T(1) : std::ceil(ys) - T(1);
+  int guard = 0;
+  while (s < s_hi && guard++ < (1 << 22)) {
+    const T sx = dx != T(0) ? (next_x - ax) * inv_dx : T(2);
+    const T sy = dy != T(0) ? (next_y - ay) * inv_dy : T(2);
+    T s_next = sx < sy ? sx : sy;
+    if (s_next > s_hi) s_next = s_hi;
+    if (s_next > s) {
+      const T sm = (s + s_next) * T(0.5);
+      const int cx = static_cast<int>(std::floor(ax + dx * sm));
+      const int cy = static_cast<int>(std::floor(ay + dy * sm));
+      if (cx >= 0 && cx < g.w && cy >= 0 && cy < g.h) visit(cx, cy, s, s_next);
+    }
+    if (sx <= sy) next_x += T(step_x);
+    if (sy <= sx) next_y += T(step_y);
+    s = s_next;
+  }
+}
+
+}  // namespace aniclipart::raster

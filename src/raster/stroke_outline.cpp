@@ -7,150 +7,207 @@ namespace aniclipart::raster {
 namespace {
 
 using svg::Vec2;
-
 constexpr double kPi = 3.14159265358979323846;
 
-Vec2 unit(Vec2 v) {
-  const double l = svg::length(v);
-  return l > 0 ? (1.0 / l) * v : Vec2{0, 0};
-}
-Vec2 left_normal(Vec2 d) { return {-d.y, d.x}; }
-
-double signed_area(const Polygon& p) {
-  double a = 0;
-  for (size_t i = 0, n = p.size(); i < n; ++i) a += svg::cross(p[i], p[(i + 1) % n]);
-  return 0.5 * a;
-}
-
-void emit(Polygon&& p, std::vector<Polygon>& out) {
-  if (p.size() < 3) return;
-  if (signed_area(p) < 0) std::reverse(p.begin(), p.end());
-  out.push_back(std::move(p));
+template <typename S> using P2 = Point2<S>;
+template <typename S> P2<S> add(const P2<S>& a, const P2<S>& b) { return {a.x + b.x, a.y + b.y}; }
+template <typename S> P2<S> sub(const P2<S>& a, const P2<S>& b) { return {a.x - b.x, a.y - b.y}; }
+template <typename S> P2<S> mul(const S& k, const P2<S>& a) { return {k * a.x, k * a.y}; }
+template <typename S> S dot2(const P2<S>& a, const P2<S>& b) { return a.x * b.x + a.y * b.y; }
+template <typename S> S cross2(const P2<S>& a, const P2<S>& b) { return a.x * b.y - a.y * b.x; }
+template <typename S> P2<S> left_normal(const P2<S>& d) { return {-d.y, d.x}; }
+template <typename S> P2<S> unit(const P2<S>& v) {
+  using std::sqrt;
+  const S l = sqrt(dot2(v, v));
+  return value_of(l) > 0 ? mul(S(1.0) / l, v) : P2<S>{S(0.0), S(0.0)};
 }
 
 int arc_steps(double radius, double angle, double tolerance) {
-  if (radius <= tolerance) return std::max(1, static_cast<int>(std::ceil(angle / (kPi / 2))));
+  if (radius <= tolerance) return std::max(1, static_cast<int>(std::ceil(std::fabs(angle) / (kPi / 2))));
   const double step = 2 * std::acos(std::max(-1.0, 1 - tolerance / radius));
   return std::max(1, std::min(1024, static_cast<int>(std::ceil(std::fabs(angle) / step))));
 }
 
-// Points on the circle (c, r) from angle a0 sweeping `sweep` radians (both ends included).
-void append_arc(Polygon& p, Vec2 c, double r, double a0, double sweep, double tolerance) {
-  const int n = arc_steps(r, sweep, tolerance);
-  for (int k = 0; k <= n; ++k) {
-    const double a = a0 + sweep * k / n;
-    p.push_back({c.x + r * std::cos(a), c.y + r * std::sin(a)});
-  }
-}
+template <typename S>
+struct Builder {
+  const std::vector<Vec2>& pts;
+  const svg::StrokeStyle& style;
+  double tolerance;
+  double h;
+  const std::function<void(OutlinePolygon<S>&&)>& sink;
 
-void emit_disc(Vec2 c, double r, double tolerance, std::vector<Polygon>& out) {
-  Polygon p;
-  append_arc(p, c, r, 0, 2 * kPi, tolerance);
-  p.pop_back();
-  emit(std::move(p), out);
-}
+  // Centreline point k as a variable in local slot `slot` (0, 1 or 2).
+  P2<S> var(int k, int slot) const;
 
-// Join at vertex p between incoming direction d1 and outgoing d2 (unit vectors).
-void emit_join(Vec2 p, Vec2 d1, Vec2 d2, const svg::StrokeStyle& s, double h, double tolerance,
-               std::vector<Polygon>& out) {
-  const double cr = svg::cross(d1, d2), dt = svg::dot(d1, d2);
-  if (std::fabs(cr) < 1e-12 && dt > 0) return;  // straight on
-  // The outer side is opposite to the turn.
-  const double side = cr > 0 ? -1.0 : 1.0;
-  const Vec2 n1 = side * left_normal(d1), n2 = side * left_normal(d2);
-  const Vec2 o1 = p + h * n1, o2 = p + h * n2;
-  if (s.join == svg::LineJoin::Round) {
-    if (std::fabs(cr) < 1e-12) {  // full reversal: a half disc would do, the disc is simpler
-      emit_disc(p, h, tolerance, out);
-      return;
+  void emit(std::vector<P2<S>>&& v, int r0, int r1 = -1, int r2 = -1) const {
+    if (v.size() < 3) return;
+    double area = 0;
+    for (size_t i = 0, n = v.size(); i < n; ++i) {
+      const P2<S>& a = v[i];
+      const P2<S>& b = v[(i + 1) % n];
+      area += value_of(a.x) * value_of(b.y) - value_of(b.x) * value_of(a.y);
     }
-    const double a0 = std::atan2(n1.y, n1.x);
-    double sweep = std::atan2(n2.y, n2.x) - a0;
-    while (sweep > kPi) sweep -= 2 * kPi;
-    while (sweep < -kPi) sweep += 2 * kPi;
-    Polygon w{p};
-    append_arc(w, p, h, a0, sweep, tolerance);
-    emit(std::move(w), out);
-    return;
+    if (area < 0) std::reverse(v.begin(), v.end());
+    OutlinePolygon<S> poly;
+    poly.vertices = std::move(v);
+    poly.refs[0] = r0, poly.refs[1] = r1, poly.refs[2] = r2;
+    sink(std::move(poly));
   }
-  if (s.join == svg::LineJoin::Miter) {
-    const Vec2 sum = n1 + n2;
-    const double len2 = svg::dot(sum, sum);
-    // miter length / stroke width = 1 / cos(turn/2) = 2 / |n1 + n2|
-    if (len2 > 1e-24 && 2.0 / std::sqrt(len2) <= s.miter_limit) {
-      emit(Polygon{p, o1, p + (2 * h / len2) * sum, o2}, out);
-      return;
+
+  void append_arc(std::vector<P2<S>>& out, const P2<S>& c, const S& a0, const S& sweep) const {
+    using std::cos;
+    using std::sin;
+    const int n = arc_steps(h, value_of(sweep), tolerance);
+    for (int k = 0; k <= n; ++k) {
+      const S a = a0 + sweep * S(static_cast<double>(k) / n);
+      out.push_back({c.x + S(h) * cos(a), c.y + S(h) * sin(a)});
     }
   }
-  emit(Polygon{p, o1, o2}, out);  // bevel (and miters over the limit)
-}
 
-void emit_cap(Vec2 end, Vec2 d, const svg::StrokeStyle& s, double h, double tolerance,
-              std::vector<Polygon>& out) {
-  // d points outward, away from the line.
-  const Vec2 n = left_normal(d);
-  if (s.cap == svg::LineCap::Square) {
-    emit(Polygon{end + h * n, end + h * n + h * d, end - h * n + h * d, end - h * n}, out);
-  } else if (s.cap == svg::LineCap::Round) {
-    Polygon p;
-    const double a0 = std::atan2(n.y, n.x);
-    // From +n through d to −n: the sweep direction that passes through d.
-    const double sweep = svg::cross(n, d) > 0 ? kPi : -kPi;
-    append_arc(p, end, h, a0, sweep, tolerance);
-    emit(std::move(p), out);
+  void disc(int k) const {
+    std::vector<P2<S>> v;
+    append_arc(v, var(k, 0), S(0.0), S(2 * kPi));
+    v.pop_back();
+    emit(std::move(v), k);
   }
+
+  void quad(int i, int j) const {
+    const P2<S> a = var(i, 0), b = var(j, 1);
+    const P2<S> nn = mul(S(h), left_normal(unit(sub(b, a))));
+    emit({add(a, nn), add(b, nn), sub(b, nn), sub(a, nn)}, i, j);
+  }
+
+  // Join at centreline point k between the segments (prev → k) and (k → next).
+  void join(int prev, int k, int next) const {
+    using std::atan2;
+    using std::sqrt;
+    const P2<S> q0 = var(prev, 0), p = var(k, 1), q2 = var(next, 2);
+    const P2<S> d1 = unit(sub(p, q0)), d2 = unit(sub(q2, p));
+    const double cr = value_of(cross2(d1, d2)), dt = value_of(dot2(d1, d2));
+    if (std::fabs(cr) < 1e-12 && dt > 0) return;  // straight on
+    const S side(cr > 0 ? -1.0 : 1.0);             // the outer side is opposite to the turn
+    const P2<S> n1 = mul(side, left_normal(d1)), n2 = mul(side, left_normal(d2));
+    const P2<S> o1 = add(p, mul(S(h), n1)), o2 = add(p, mul(S(h), n2));
+    if (style.join == svg::LineJoin::Round) {
+      if (std::fabs(cr) < 1e-12) {  // full reversal
+        disc(k);
+        return;
+      }
+      const S a0 = atan2(n1.y, n1.x);
+      S sweep = atan2(n2.y, n2.x) - a0;
+      while (value_of(sweep) > kPi) sweep = sweep - S(2 * kPi);
+      while (value_of(sweep) < -kPi) sweep = sweep + S(2 * kPi);
+      std::vector<P2<S>> w{p};
+      append_arc(w, p, a0, sweep);
+      emit(std::move(w), prev, k, next);
+      return;
+    }
+    if (style.join == svg::LineJoin::Miter) {
+      const P2<S> sum = add(n1, n2);
+      const S len2 = dot2(sum, sum);
+      // miter length / stroke width = 1 / cos(turn/2) = 2 / |n1 + n2|
+      if (value_of(len2) > 1e-24 && 2.0 / std::sqrt(value_of(len2)) <= style.miter_limit) {
+        emit({p, o1, add(p, mul(S(2 * h) / len2, sum)), o2}, prev, k, next);
+        return;
+      }
+    }
+    emit({p, o1, o2}, prev, k, next);  // bevel, and miters over the limit
+  }
+
+  // Cap at centreline point `end`, whose neighbour along the line is `inner`.
+  void cap(int end, int inner) const {
+    using std::atan2;
+    if (style.cap == svg::LineCap::Butt) return;
+    const P2<S> e = var(end, 0), q = var(inner, 1);
+    const P2<S> d = unit(sub(e, q));  // outward
+    const P2<S> n = left_normal(d);
+    const P2<S> hn = mul(S(h), n), hd = mul(S(h), d);
+    if (style.cap == svg::LineCap::Square) {
+      emit({add(e, hn), add(add(e, hn), hd), add(sub(e, hn), hd), sub(e, hn)}, end, inner);
+    } else {
+      std::vector<P2<S>> v;
+      const double sweep = value_of(cross2(n, d)) > 0 ? kPi : -kPi;  // from +n through d to −n
+      append_arc(v, e, atan2(n.y, n.x), S(sweep));
+      emit(std::move(v), end, inner);
+    }
+  }
+
+  void run(bool closed) const {
+    const int n = static_cast<int>(pts.size());
+    if (n == 0 || !(h > 0)) return;
+    if (n == 1) {  // zero-length subpath: round → dot, square → axis-aligned square
+      if (style.cap == svg::LineCap::Round) disc(0);
+      if (style.cap == svg::LineCap::Square) {
+        const P2<S> c = var(0, 0);
+        emit({{c.x - S(h), c.y - S(h)}, {c.x + S(h), c.y - S(h)}, {c.x + S(h), c.y + S(h)}, {c.x - S(h), c.y + S(h)}},
+             0);
+      }
+      return;
+    }
+    const bool loop = closed && n > 2;
+    const int segs = loop ? n : n - 1;
+    for (int i = 0; i < segs; ++i) quad(i, (i + 1) % n);
+    for (int i = 1; i < segs; ++i) join(i - 1, i, (i + 1) % n);
+    if (loop) {
+      join(n - 1, 0, 1);
+    } else {
+      cap(0, 1);
+      cap(n - 1, n - 2);
+    }
+  }
+};
+
+template <>
+P2<double> Builder<double>::var(int k, int) const {
+  return {pts[k].x, pts[k].y};
+}
+template <>
+P2<Dual<6>> Builder<Dual<6>>::var(int k, int slot) const {
+  return {Dual<6>::variable(pts[k].x, 2 * slot), Dual<6>::variable(pts[k].y, 2 * slot + 1)};
 }
 
 }  // namespace
 
-void stroke_polyline(const Polyline& line, const svg::StrokeStyle& style, double tolerance,
-                     std::vector<Polygon>& out) {
-  const double h = 0.5 * style.width;
-  if (!(h > 0)) return;
-  const auto& pts = line.points;
-  const size_t n = pts.size();
-  if (n == 0) return;
-  if (n == 1) {  // zero-length subpath: caps only (SVG: round → dot, square → square)
-    if (style.cap == svg::LineCap::Round) emit_disc(pts[0], h, tolerance, out);
-    if (style.cap == svg::LineCap::Square)
-      emit(Polygon{{pts[0].x - h, pts[0].y - h}, {pts[0].x + h, pts[0].y - h}, {pts[0].x + h, pts[0].y + h},
-                   {pts[0].x - h, pts[0].y + h}},
-           out);
-    return;
-  }
-  const bool closed = line.closed && n > 2;
-  const size_t seg_count = closed ? n : n - 1;
-  std::vector<Vec2> dir(seg_count);
-  for (size_t i = 0; i < seg_count; ++i) dir[i] = unit(pts[(i + 1) % n] - pts[i]);
-  for (size_t i = 0; i < seg_count; ++i) {
-    const Vec2 a = pts[i], b = pts[(i + 1) % n];
-    const Vec2 nn = h * left_normal(dir[i]);
-    emit(Polygon{a + nn, b + nn, b - nn, a - nn}, out);
-  }
-  for (size_t i = 1; i < seg_count; ++i) emit_join(pts[i], dir[i - 1], dir[i], style, h, tolerance, out);
-  if (closed) {
-    emit_join(pts[0], dir[seg_count - 1], dir[0], style, h, tolerance, out);
-  } else {
-    emit_cap(pts[0], -1.0 * dir[0], style, h, tolerance, out);
-    emit_cap(pts[n - 1], dir[seg_count - 1], style, h, tolerance, out);
-  }
+template <typename S>
+void stroke_outline(const std::vector<Vec2>& pts, bool closed, const svg::StrokeStyle& style, double tolerance,
+                    const std::function<void(OutlinePolygon<S>&&)>& emit) {
+  Builder<S>{pts, style, tolerance, 0.5 * style.width, emit}.run(closed);
 }
 
-std::vector<Polyline> dash_polyline(const Polyline& line, const svg::StrokeStyle& style) {
+template void stroke_outline<double>(const std::vector<Vec2>&, bool, const svg::StrokeStyle&, double,
+                                     const std::function<void(OutlinePolygon<double>&&)>&);
+template void stroke_outline<Dual<6>>(const std::vector<Vec2>&, bool, const svg::StrokeStyle&, double,
+                                      const std::function<void(OutlinePolygon<Dual<6>>&&)>&);
+
+void stroke_polyline(const Polyline& line, const svg::StrokeStyle& style, double tolerance,
+                     std::vector<Polygon>& out) {
+  stroke_outline<double>(line.points, line.closed, style, tolerance, [&](OutlinePolygon<double>&& p) {
+    Polygon poly;
+    poly.reserve(p.vertices.size());
+    for (const auto& v : p.vertices) poly.push_back({v.x, v.y});
+    out.push_back(std::move(poly));
+  });
+}
+
+std::vector<std::vector<DashPoint>> dash_points(const Polyline& line, const svg::StrokeStyle& style,
+                                                std::vector<bool>* closed_out) {
+  const int n = static_cast<int>(line.points.size());
+  auto whole = [&] {
+    std::vector<DashPoint> all;
+    for (int i = 0; i < n; ++i) all.push_back({line.points[i], i, 0.0});
+    if (closed_out) *closed_out = {line.closed};
+    return std::vector<std::vector<DashPoint>>{all};
+  };
   std::vector<double> pattern = style.dashes;
   double total = 0;
   for (double d : pattern) {
-    if (d < 0 || !std::isfinite(d)) return {line};
+    if (d < 0 || !std::isfinite(d)) return whole();
     total += d;
   }
-  if (pattern.empty() || !(total > 0)) return {line};
+  if (pattern.empty() || !(total > 0) || n == 0) return whole();
   if (pattern.size() % 2 == 1) pattern.insert(pattern.end(), style.dashes.begin(), style.dashes.end());
-  total = 0;
-  for (double d : pattern) total += d;
+  total *= pattern.size() == style.dashes.size() ? 1 : 2;
 
-  std::vector<Vec2> pts = line.points;
-  if (line.closed && pts.size() > 1) pts.push_back(pts.front());
-  // Position in the pattern at the start of the line.
   double offset = std::fmod(style.dash_offset, total);
   if (offset < 0) offset += total;
   size_t idx = 0;
@@ -161,38 +218,49 @@ std::vector<Polyline> dash_polyline(const Polyline& line, const svg::StrokeStyle
   double remaining = pattern[idx] - offset;  // length left in the current dash or gap
   bool on = idx % 2 == 0;
 
-  std::vector<Polyline> dashes;
-  Polyline cur;
-  if (on && !pts.empty()) cur.points.push_back(pts[0]);
-  for (size_t i = 0; i + 1 < pts.size(); ++i) {
-    Vec2 a = pts[i];
-    const Vec2 b = pts[i + 1];
-    double seg = svg::length(b - a);
-    while (seg > remaining) {
-      const Vec2 p = a + (remaining / seg) * (b - a);
+  std::vector<std::vector<DashPoint>> dashes;
+  std::vector<DashPoint> cur;
+  if (on) cur.push_back({line.points[0], 0, 0.0});
+  const int segs = line.closed && n > 1 ? n : n - 1;
+  for (int i = 0; i < segs; ++i) {
+    const Vec2 a = line.points[i], b = line.points[(i + 1) % n];
+    const double len = svg::length(b - a);
+    double pos = 0;  // distance along this segment already consumed
+    while (len - pos > remaining) {
+      pos += remaining;
+      const double t = pos / len;
+      const DashPoint p{a + t * (b - a), i, t};
+      cur.push_back(p);
       if (on) {
-        cur.points.push_back(p);
         dashes.push_back(std::move(cur));
-        cur = Polyline{};
-      } else {
-        cur.points.push_back(p);
+        cur.clear();
       }
       on = !on;
-      seg -= remaining;
-      a = p;
       idx = (idx + 1) % pattern.size();
       remaining = pattern[idx];
     }
-    remaining -= seg;
-    if (on) cur.points.push_back(b);
+    remaining -= len - pos;
+    if (on) cur.push_back({b, (i + 1) % n, 0.0});
   }
-  if (on && cur.points.size() > 1) dashes.push_back(std::move(cur));
-  for (auto& d : dashes) {
-    d.points.erase(std::unique(d.points.begin(), d.points.end(),
-                               [](Vec2 p, Vec2 q) { return p == q; }),
-                   d.points.end());
-  }
+  if (on && cur.size() > 1) dashes.push_back(std::move(cur));
+  for (auto& d : dashes)
+    d.erase(std::unique(d.begin(), d.end(), [](const DashPoint& p, const DashPoint& q) { return p.p == q.p; }),
+            d.end());
+  if (closed_out) closed_out->assign(dashes.size(), false);
   return dashes;
+}
+
+std::vector<Polyline> dash_polyline(const Polyline& line, const svg::StrokeStyle& style) {
+  std::vector<bool> closed;
+  std::vector<Polyline> out;
+  const auto pieces = dash_points(line, style, &closed);
+  for (size_t k = 0; k < pieces.size(); ++k) {
+    Polyline l;
+    l.closed = closed[k];
+    for (const auto& p : pieces[k]) l.points.push_back(p.p);
+    out.push_back(std::move(l));
+  }
+  return out;
 }
 
 }  // namespace aniclipart::raster

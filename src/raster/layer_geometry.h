@@ -1,0 +1,66 @@
+// The geometry of one paint layer in one frame: flattened fill polygons or stroke outline
+// polygons, each vertex tracing back to the path's control points, and the layer's coverage grid.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "aniclipart/raster/rasterize.h"
+#include "stroke_outline.h"
+
+namespace aniclipart::raster {
+
+/// A flattened centreline point: Bernstein(t) over control points c..c+3 of the frame's point
+/// array (t = 0: exactly control point c).
+struct FlatVertex {
+  double x = 0, y = 0;
+  int64_t c = 0;
+  double t = 0;
+};
+
+/// A stroke outline polygon whose vertex derivatives are taken with respect to up to three
+/// "dash points"; each dash point is (1 − u)·flat[i] + u·flat[i + 1] of the contour's flattening.
+struct StrokePolygon {
+  OutlinePolygon<Dual<6>> outline;
+  int contour = 0;                ///< index into LayerGeometry::flat
+  int flat_index[3] = {-1, -1, -1};
+  int flat_next[3] = {-1, -1, -1};
+  double u[3] = {0, 0, 0};
+};
+
+template <typename T>
+struct LayerGeometry {
+  std::vector<std::vector<FlatVertex>> flat;  ///< per contour: fill polygon / stroke centreline
+  std::vector<bool> flat_closed;
+  std::vector<StrokePolygon> strokes;         ///< stroke layers only (built when derivatives are needed)
+  std::vector<std::vector<svg::Vec2>> polys;  ///< the polygons to fill, values only
+  int x0 = 0, y0 = 0, w = 0, h = 0;           ///< coverage grid box (pixels)
+  std::vector<T> wbar;                        ///< h rows of (w + 1): integrated winding number
+  bool empty() const { return wbar.empty(); }
+};
+
+/// Builds the layer's polygons from the frame's points [N, 2] (output pixels) and accumulates its
+/// coverage grid. With `with_derivatives`, stroke outlines also carry their vertex derivatives.
+template <typename T>
+LayerGeometry<T> build_layer_geometry(const RasterLayout& layout, const LayerSpec& layer, const T* points,
+                                      bool with_derivatives);
+
+/// Coverage α from the integrated winding number, and dα/dW̄, for the layer's fill rule.
+template <typename T>
+inline void coverage_and_slope(T wbar, bool evenodd, T& alpha, T& slope) {
+  const T sgn = wbar < T(0) ? T(-1) : T(1);
+  const T a = wbar * sgn;
+  if (evenodd) {
+    const T m = std::fmod(a, T(2));
+    alpha = m > T(1) ? T(2) - m : m;
+    slope = (m > T(1) ? T(-1) : T(1)) * sgn;
+  } else if (a < T(1)) {
+    alpha = a;
+    slope = sgn;
+  } else {
+    alpha = T(1);
+    slope = T(0);
+  }
+}
+
+}  // namespace aniclipart::raster

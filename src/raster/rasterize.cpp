@@ -1,0 +1,172 @@
+// raster::rasterize: the torch adapter (checks, allocation, autograd) over the CPU kernels.
+#include "aniclipart/raster/rasterize.h"
+
+#include <ATen/ATen.h>
+#include <ATen/Parallel.h>
+#include <torch/csrc/autograd/custom_function.h>
+
+#include <cmath>
+
+#include "aniclipart/core/error.h"
+#include "rasterize_cpu.h"
+
+namespace aniclipart::raster {
+
+RasterLayout make_layout(const svg::Scene& scene, const RenderOptions& o) {
+  ANICLIPART_CHECK(o.width > 0 && o.height > 0 && o.width <= 16384 && o.height <= 16384,
+                   "output size must be in 1..16384 per side, got ", o.width, "x", o.height);
+  ANICLIPART_CHECK(o.tolerance > 0, "tolerance must be positive");
+  RasterLayout L;
+  L.width = o.width;
+  L.height = o.height;
+  L.tolerance = o.tolerance;
+  L.background = o.background;
+  for (const auto& g : scene.opacity_groups) L.groups.push_back({g.opacity, g.parent});
+  const double scale = std::sqrt(std::fabs(o.view.det()));
+  int64_t next = 0;
+  for (size_t pi = 0; pi < scene.paths.size(); ++pi) {
+    const svg::Path& p = scene.paths[pi];
+    std::vector<ContourSpan> spans;
+    for (const auto& c : p.contours) {
+      spans.push_back({next, static_cast<int64_t>(c.points.size()), c.closed});
+      next += static_cast<int64_t>(c.points.size());
+    }
+    L.paths.push_back(std::move(spans));
+    const bool fill = p.fill.visible() && !p.contours.empty();
+    const bool stroke = p.stroke.visible() && p.stroke_style.width > 0 && !p.contours.empty();
+    int group = p.opacity_group;
+    if (fill && stroke && p.opacity < 1) {
+      L.groups.push_back({p.opacity, group});
+      group = static_cast<int>(L.groups.size()) - 1;
+    }
+    auto add = [&](bool is_stroke) {
+      LayerSpec s;
+      s.path = static_cast<int>(pi);
+      s.stroke = is_stroke;
+      s.group = group;
+      s.fill_rule = p.fill_rule;
+      const svg::Paint& paint = is_stroke ? p.stroke : p.fill;
+      s.paint = paint;
+      s.gradient = paint.kind == svg::Paint::Kind::Gradient;
+      if (s.gradient) s.paint.gradient.to_canvas = o.view * paint.gradient.to_canvas;
+      if (is_stroke) {
+        s.stroke_style = p.stroke_style;
+        s.stroke_style.width *= scale;
+        for (double& d : s.stroke_style.dashes) d *= scale;
+        s.stroke_style.dash_offset *= scale;
+      }
+      L.layers.push_back(std::move(s));
+    };
+    if (fill) add(false);
+    if (stroke) add(true);
+  }
+  L.point_count = next;
+  return L;
+}
+
+at::Tensor scene_points(const svg::Scene& scene, const svg::Affine& view, at::ScalarType dtype) {
+  int64_t n = 0;
+  for (const auto& p : scene.paths) n += static_cast<int64_t>(p.point_count());
+  at::Tensor pts = at::empty({n, 2}, at::kDouble);
+  double* d = pts.data_ptr<double>();
+  for (const auto& p : scene.paths)
+    for (const auto& c : p.contours)
+      for (const auto& v : c.points) {
+        const svg::Vec2 q = view.apply(v);
+        *d++ = q.x;
+        *d++ = q.y;
+      }
+  return pts.to(dtype);
+}
+
+at::Tensor layer_colors(const svg::Scene& scene, const RasterLayout& layout, at::ScalarType dtype) {
+  at::Tensor c = at::empty({static_cast<int64_t>(layout.layers.size()), 4}, at::kDouble);
+  double* d = c.data_ptr<double>();
+  for (const auto& l : layout.layers) {
+    const svg::Path& p = scene.paths[l.path];
+    const svg::Paint& paint = l.stroke ? p.stroke : p.fill;
+    // Element opacity is folded in unless the element became its own opacity group.
+    const bool own_group = p.fill.visible() && p.stroke.visible() && p.stroke_style.width > 0 && p.opacity < 1;
+    const double op = paint.opacity * (own_group ? 1.0 : p.opacity);
+    if (l.gradient) {
+      d[0] = d[1] = d[2] = 1;
+      d[3] = op;
+    } else {
+      d[0] = paint.color.r, d[1] = paint.color.g, d[2] = paint.color.b;
+      d[3] = paint.color.a * op;
+    }
+    d += 4;
+  }
+  return c.to(dtype);
+}
+
+namespace {
+
+void check_inputs(const RasterLayout& layout, const at::Tensor& points, const at::Tensor& colors) {
+  ANICLIPART_CHECK(points.dim() == 3 && points.size(1) == layout.point_count && points.size(2) == 2,
+                   "points must have shape [F, ", layout.point_count, ", 2], got ", points.sizes());
+  ANICLIPART_CHECK(colors.dim() == 2 && colors.size(0) == static_cast<int64_t>(layout.layers.size()) &&
+                       colors.size(1) == 4,
+                   "colors must have shape [", layout.layers.size(), ", 4], got ", colors.sizes());
+  ANICLIPART_CHECK(points.scalar_type() == colors.scalar_type() &&
+                       (points.scalar_type() == at::kFloat || points.scalar_type() == at::kDouble),
+                   "points and colors must both be float32 or both float64");
+  ANICLIPART_CHECK(points.device().is_cpu() && colors.device().is_cpu(),
+                   "points and colors must be CPU tensors (this build has CPU kernels only)");
+}
+
+class RasterizeFunction : public torch::autograd::Function<RasterizeFunction> {
+ public:
+  static at::Tensor forward(torch::autograd::AutogradContext* ctx, const RasterLayout* layout, at::Tensor points,
+                            at::Tensor colors) {
+    points = points.contiguous();
+    colors = colors.contiguous();
+    const int64_t F = points.size(0);
+    at::Tensor out = at::empty({F, layout->height, layout->width, 4}, points.options());
+    AT_DISPATCH_FLOATING_TYPES(points.scalar_type(), "rasterize_forward", [&] {
+      const int64_t stride_p = points.size(1) * 2, stride_o = static_cast<int64_t>(layout->height) * layout->width * 4;
+      at::parallel_for(0, F, 1, [&](int64_t b, int64_t e) {
+        for (int64_t f = b; f < e; ++f)
+          rasterize_forward_cpu<scalar_t>(*layout, points.data_ptr<scalar_t>() + f * stride_p,
+                                          colors.data_ptr<scalar_t>(), out.data_ptr<scalar_t>() + f * stride_o);
+      });
+    });
+    ctx->saved_data["layout"] = reinterpret_cast<int64_t>(layout);
+    ctx->save_for_backward({points, colors});
+    return out;
+  }
+
+  static torch::autograd::variable_list backward(torch::autograd::AutogradContext* ctx,
+                                                 torch::autograd::variable_list grads) {
+    const auto* layout = reinterpret_cast<const RasterLayout*>(ctx->saved_data["layout"].toInt());
+    const auto saved = ctx->get_saved_variables();
+    const at::Tensor& points = saved[0];
+    const at::Tensor& colors = saved[1];
+    at::Tensor g = grads[0].contiguous();
+    const int64_t F = points.size(0);
+    at::Tensor gp = at::zeros_like(points);
+    at::Tensor gc_frames = at::zeros({F, colors.size(0), 4}, colors.options());
+    AT_DISPATCH_FLOATING_TYPES(points.scalar_type(), "rasterize_backward", [&] {
+      const int64_t stride_p = points.size(1) * 2, stride_o = static_cast<int64_t>(layout->height) * layout->width * 4;
+      const int64_t stride_c = colors.size(0) * 4;
+      at::parallel_for(0, F, 1, [&](int64_t b, int64_t e) {
+        for (int64_t f = b; f < e; ++f)
+          rasterize_backward_cpu<scalar_t>(*layout, points.data_ptr<scalar_t>() + f * stride_p,
+                                           colors.data_ptr<scalar_t>(), g.data_ptr<scalar_t>() + f * stride_o,
+                                           gp.data_ptr<scalar_t>() + f * stride_p,
+                                           gc_frames.data_ptr<scalar_t>() + f * stride_c);
+      });
+    });
+    return {at::Tensor(), gp, gc_frames.sum(0)};
+  }
+};
+
+}  // namespace
+
+at::Tensor rasterize(const RasterLayout& layout, const at::Tensor& points, const at::Tensor& colors) {
+  check_inputs(layout, points, colors);
+  // The layout must outlive the backward pass; autograd keeps only a pointer to it.
+  return RasterizeFunction::apply(&layout, points, colors);
+}
+
+}  // namespace aniclipart::raster
