@@ -1,6 +1,7 @@
 // AniClipart keypoint/skeleton files and COCO-17 pose JSON.
 #include "aniclipart/rig/keypoint_files.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <nlohmann/json.hpp>
@@ -77,6 +78,16 @@ KeypointFile read_keypoint_svg_string(const std::string& text, const std::string
   }
   if (kf.points.empty()) throw input_error(file, "no <circle> keypoints found");
   return kf;
+}
+
+std::vector<svg::Vec2> frame_to_canvas(const std::vector<svg::Vec2>& points, double x0, double y0, double w, double h,
+                                       double n) {
+  ANICLIPART_CHECK(w > 0 && h > 0 && n > 0, "frame and canvas sizes must be positive");
+  const double s = n / std::max(w, h);
+  std::vector<svg::Vec2> out;
+  out.reserve(points.size());
+  for (const auto& p : points) out.push_back({s * (p.x - x0 - w / 2) + n / 2, s * (p.y - y0 - h / 2) + n / 2});
+  return out;
 }
 
 KeypointFile read_keypoint_svg_file(const std::string& path) { return read_keypoint_svg_string(core::read_file(path), path); }

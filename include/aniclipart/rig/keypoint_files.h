@@ -23,6 +23,12 @@ struct KeypointFile {
 KeypointFile read_keypoint_svg_string(const std::string& text, const std::string& file = "");
 KeypointFile read_keypoint_svg_file(const std::string& path);
 
+/// Maps points given in a frame (origin x0, y0; size w × h, e.g. a keypoint file's viewBox that
+/// matches the clipart's) onto the normalized N × N canvas the way svg::normalize maps the
+/// clipart: uniform scale N / max(w, h) about the frame's centre, which lands at (N/2, N/2).
+std::vector<svg::Vec2> frame_to_canvas(const std::vector<svg::Vec2>& points, double x0, double y0, double w, double h,
+                                       double canvas_size);
+
 /// Parses a skeleton file: one bone "i j" (0-based keypoint indices) a line; blank lines and lines
 /// starting with '#' are ignored. Throws input_error(file, …) naming the line for anything else, for
 /// i == j, and — when keypoint_count ≥ 0 — for indices outside [0, keypoint_count). Duplicate bones
