@@ -19,6 +19,9 @@ set(models_sources
   text/clip_text_model.cpp
   clip/clip_config.cpp
   clip/clip_layers.cpp
+  clip/clip_model.cpp
+  clip/xclip_model.cpp
+  clip/image_preprocess.cpp
   unet3d/conv_norm.cpp
   unet3d/attention.cpp
   unet3d/resnet.cpp
