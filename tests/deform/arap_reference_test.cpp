@@ -8,21 +8,26 @@
 
 #include "aniclipart/deform/arap.h"
 #include "mesh_fixtures.h"
+#include "reference_data.h"
 
 namespace aniclipart::deform {
 namespace {
 
 TEST(ArapPrecompute, ManDanceEdgesMatchOfficial) {
   const auto ref = test::man_dance_reference();
-  const test::TestMesh m = test::man_dance_mesh(ref);
+  const test::TestMesh m = test::man_dance_mesh();
   const ARAPData d = arap_precompute(m.vertices, m.faces, m.handles, 3000.0);
+  // The .npy copy in tests/deform/data is the reference mesh.
+  EXPECT_TRUE(at::equal(m.vertices, ref.at("V").to(at::kDouble)));
+  EXPECT_TRUE(at::equal(m.faces, ref.at("F").to(at::kLong)));
+  EXPECT_TRUE(at::equal(m.handles, ref.at("handle_idx").to(at::kLong)));
   ASSERT_EQ(d.num_edges(), ref.at("edges").size(0));
   EXPECT_TRUE(at::equal(d.edges, ref.at("edges").to(at::kLong)));
 }
 
 TEST(ArapSolve, ManDanceMatchesOfficialOutputs) {
   const auto ref = test::man_dance_reference();
-  const test::TestMesh m = test::man_dance_mesh(ref);
+  const test::TestMesh m = test::man_dance_mesh();
   const ARAPData d = arap_precompute(m.vertices, m.faces, m.handles, 3000.0);
   at::Tensor q = ref.at("targets").to(at::kDouble).set_requires_grad(true);
   const at::Tensor v1_ref = ref.at("v_prime").to(at::kDouble);

@@ -11,7 +11,9 @@
 
 #include "aniclipart/core/error.h"
 #include "aniclipart/deform/arap.h"
+#include "arap_solve_internal.h"
 #include "mesh_fixtures.h"
+#include "reference_data.h"
 
 namespace aniclipart::deform {
 namespace {
@@ -128,7 +130,7 @@ TEST(ArapSolve, GridMatchesDenseReferenceSolve) {
 
 TEST(ArapSolve, ManDanceMatchesDenseReferenceSolve) {
   const auto refdata = test::man_dance_reference();
-  const TestMesh m = test::man_dance_mesh(refdata);
+  const TestMesh m = test::man_dance_mesh();
   const at::Tensor targets = refdata.at("targets").to(at::kDouble);
   const ARAPData d = arap_precompute(m.vertices, m.faces, m.handles, 3000.0);
   const DenseReference ref = dense_reference(m, targets.slice(0, 0, 3), 3000.0);
@@ -212,6 +214,27 @@ TEST(ArapSolve, RejectsWrongTargetShape) {
   EXPECT_THROW(arap_solve(d, at::zeros({2, 3, 2}, at::kDouble)), Error);
   EXPECT_THROW(arap_solve(d, at::zeros({2, 2}, at::kDouble)), Error);
   EXPECT_THROW(arap_solve(d, at::zeros({1, 2, 2}, at::kLong)), Error);
+}
+
+}  // namespace
+}  // namespace aniclipart::deform
+
+namespace aniclipart::deform {
+namespace {
+
+// The raw-loop CPU kernel and the tensor-op path (what CUDA runs) agree, forward and backward.
+TEST(ArapSolveImpl, KernelAndTensorOpPathsAgree) {
+  const test::TestMesh m = test::man_dance_mesh();
+  const ARAPData d = arap_precompute(m.vertices, m.faces, m.handles);
+  at::Tensor q0 = m.vertices.index_select(0, m.handles).unsqueeze(0) +
+                  at::sin(at::arange(5 * 13 * 2, at::kDouble)).reshape({5, 13, 2}) * 8;
+  at::Tensor w = at::cos(at::arange(5 * 286 * 2, at::kDouble)).reshape({5, 286, 2});
+  at::Tensor qa = q0.clone().set_requires_grad(true), qb = q0.clone().set_requires_grad(true);
+  at::Tensor va = detail::arap_solve_impl(d, qa, true), vb = detail::arap_solve_impl(d, qb, false);
+  EXPECT_LT((va - vb).abs().max().item<double>(), 1e-9);
+  (va * w).sum().backward();
+  (vb * w).sum().backward();
+  EXPECT_LT((qa.grad() - qb.grad()).abs().max().item<double>(), 1e-9);
 }
 
 }  // namespace

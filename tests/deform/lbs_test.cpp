@@ -22,8 +22,7 @@ TEST(LbsPrecompute, WeightsPartitionUnityAndAreBounded) {
 }
 
 TEST(LbsPrecompute, ManDanceWeightsPartitionUnity) {
-  const auto ref = test::man_dance_reference();
-  const test::TestMesh m = test::man_dance_mesh(ref);
+  const test::TestMesh m = test::man_dance_mesh();
   const LBSData d = lbs_precompute(m.vertices, m.faces, m.handles);
   EXPECT_LT((d.weights.sum(1) - 1).abs().max().item<double>(), 1e-10);
   EXPECT_GE(d.weights.min().item<double>(), -1e-12);

@@ -7,7 +7,7 @@
 #include <map>
 #include <string>
 
-#include "npz.h"
+#include "npy.h"
 #include "test_paths.h"
 
 namespace aniclipart::test {
@@ -46,13 +46,13 @@ inline TestMesh grid_mesh(int nx, int ny, double h, const std::vector<int64_t>& 
   return m;
 }
 
-// The peers' man_dance reference (V=286, F=402, K=13) and the official outputs.
-inline std::map<std::string, at::Tensor> man_dance_reference() {
-  return read_npz(shared_path("peers/arap/man_dance_arap_ref.npz"));
-}
-
-inline TestMesh man_dance_mesh(const std::map<std::string, at::Tensor>& ref) {
-  return {ref.at("V").to(at::kDouble), ref.at("F").to(at::kLong), ref.at("handle_idx").to(at::kLong)};
+// The peers' man_dance ARAP mesh (V=286, F=402, K=13), copied from
+// shared/peers/arap/man_dance_arap_ref.npz into tests/deform/data as plain .npy (V is float32 there).
+inline TestMesh man_dance_mesh() {
+  auto file = [](const std::string& n) {
+    return read_npy(std::string(ANICLIPART_SOURCE_DIR) + "/tests/deform/data/man_dance_" + n + ".npy");
+  };
+  return {file("V").to(at::kDouble), file("F").to(at::kLong), file("handle_idx").to(at::kLong)};
 }
 
 }  // namespace aniclipart::test
