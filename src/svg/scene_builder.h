@@ -1,0 +1,76 @@
+// The document walker behind read_svg(): resolves structure (groups, use/symbol, nested svg,
+// switch), transforms, styles and paints, and emits one svg::Path per rendered shape. Internal.
+#pragma once
+
+#include <pugixml.hpp>
+
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "aniclipart/svg/read_svg.h"
+#include "aniclipart/svg/scene.h"
+#include "svg/css_stylesheet.h"
+#include "svg/gradients.h"
+#include "svg/style.h"
+#include "svg/warnings.h"
+
+namespace aniclipart::svg::detail {
+
+/// Thrown inside the module for bad input; read_svg_*() turns it into Error(BadInput) with the
+/// file name.
+struct BadInput : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+class SceneBuilder {
+ public:
+  SceneBuilder(const pugi::xml_document& doc, const std::string& source_text, const ReadOptions& options);
+  Scene build();
+
+ private:
+  struct Frame {
+    Affine ctm;
+    ComputedStyle style;
+    double vp_w = 0, vp_h = 0;  ///< viewport, user units, for percentages
+  };
+  struct PendingGroup {
+    std::string id;
+    float opacity = 1;
+    int index = -1;  ///< into Scene::opacity_groups once a path inside is emitted
+  };
+
+  void collect();
+  void render_element(const pugi::xml_node& el, const Frame& parent, int depth);
+  void render_children(const pugi::xml_node& el, const Frame& frame, int depth);
+  void render_use(const pugi::xml_node& el, const Frame& frame, int depth);
+  void render_viewport(const pugi::xml_node& el, const pugi::xml_node* use, const Frame& frame, int depth);
+  void render_shape(const pugi::xml_node& el, const std::string& name, const Frame& frame);
+  void emit(const pugi::xml_node& el, const std::string& name, std::vector<Contour> contours,
+            const Frame& frame);
+  Paint resolve_paint(const PaintSpec& spec, double opacity, const std::vector<Contour>& user_contours,
+                      const Frame& frame);
+  void warn_unsupported_properties(const pugi::xml_node& el, const ComputedStyle& s);
+  void push_group(const pugi::xml_node& el, const ComputedStyle& s);
+  void pop_group();
+  int materialize_opacity_groups();
+  double length_attr(const pugi::xml_node& el, const char* name, double fallback, double percent_base,
+                     double font_size, bool* present = nullptr);
+  [[noreturn]] void fail(const pugi::xml_node& el, const std::string& what) const;
+  std::string where(const pugi::xml_node& el) const;
+
+  const pugi::xml_document& doc_;
+  const std::string& text_;
+  ReadOptions options_;
+  Scene scene_;
+  Warnings warnings_;
+  Stylesheet sheet_;
+  IdMap ids_;
+  std::vector<std::string> groups_;
+  std::vector<PendingGroup> opacity_stack_;
+  std::vector<pugi::xml_node> use_stack_;
+  size_t visited_ = 0;
+  size_t points_ = 0;
+};
+
+}  // namespace aniclipart::svg::detail

@@ -1,0 +1,164 @@
+// SceneBuilder: basic shapes and paths to svg::Path (geometry, paints, stroke style).
+#include <cmath>
+#include <cstring>
+
+#include "aniclipart/core/error.h"
+#include "aniclipart/svg/geometry.h"
+#include "aniclipart/svg/parse_path_data.h"
+#include "aniclipart/svg/shapes.h"
+#include "svg/number_lexer.h"
+#include "svg/scene_builder.h"
+
+namespace aniclipart::svg::detail {
+
+void SceneBuilder::render_shape(const pugi::xml_node& el, const std::string& name, const Frame& f) {
+  const double fs = f.style.font_size;
+  const double diag = std::sqrt((f.vp_w * f.vp_w + f.vp_h * f.vp_h) / 2);
+  std::vector<Contour> contours;
+  if (name == "path") {
+    const pugi::xml_attribute d = el.attribute("d");
+    if (!d) return;
+    PathData pd = parse_path_data(d.value());
+    if (pd.out_of_range)
+      fail(el, str_cat("number out of range in path data at offset ", pd.error_offset));
+    if (!pd.error.empty()) warnings_.add("malformed path data (" + pd.error + "): drawn up to the error");
+    contours = std::move(pd.contours);
+  } else if (name == "rect") {
+    const double x = length_attr(el, "x", 0, f.vp_w, fs), y = length_attr(el, "y", 0, f.vp_h, fs);
+    const double w = length_attr(el, "width", 0, f.vp_w, fs), h = length_attr(el, "height", 0, f.vp_h, fs);
+    bool has_rx = false, has_ry = false;
+    double rx = length_attr(el, "rx", 0, f.vp_w, fs, &has_rx);
+    double ry = length_attr(el, "ry", 0, f.vp_h, fs, &has_ry);
+    if (has_rx && rx < 0) has_rx = false, rx = 0;
+    if (has_ry && ry < 0) has_ry = false, ry = 0;
+    if (has_rx && !has_ry) ry = rx;
+    if (has_ry && !has_rx) rx = ry;
+    contours = rect_contours(x, y, w, h, rx, ry);
+  } else if (name == "circle") {
+    const double r = length_attr(el, "r", 0, diag, fs);
+    contours = ellipse_contours(length_attr(el, "cx", 0, f.vp_w, fs), length_attr(el, "cy", 0, f.vp_h, fs), r, r);
+  } else if (name == "ellipse") {
+    bool has_rx = false, has_ry = false;
+    double rx = length_attr(el, "rx", 0, f.vp_w, fs, &has_rx);
+    double ry = length_attr(el, "ry", 0, f.vp_h, fs, &has_ry);
+    if (has_rx && !has_ry) ry = rx;
+    if (has_ry && !has_rx) rx = ry;
+    contours = ellipse_contours(length_attr(el, "cx", 0, f.vp_w, fs), length_attr(el, "cy", 0, f.vp_h, fs), rx, ry);
+  } else if (name == "line") {
+    contours = line_contours(length_attr(el, "x1", 0, f.vp_w, fs), length_attr(el, "y1", 0, f.vp_h, fs),
+                             length_attr(el, "x2", 0, f.vp_w, fs), length_attr(el, "y2", 0, f.vp_h, fs));
+  } else {  // polyline, polygon
+    bool error = false, out_of_range = false;
+    contours = poly_contours(el.attribute("points").value(), name == "polygon", error, out_of_range);
+    if (out_of_range) fail(el, "number out of range in attribute points");
+    if (error) warnings_.add("malformed points list: drawn up to the error");
+  }
+  if (contours.empty()) return;
+  emit(el, name, std::move(contours), f);
+}
+
+Paint SceneBuilder::resolve_paint(const PaintSpec& spec, double opacity, const std::vector<Contour>& user,
+                                  const Frame& f) {
+  Paint p;
+  p.opacity = static_cast<float>(opacity);
+  auto simple = [&](PaintSpec::Kind k, const Rgba& c) {
+    if (k == PaintSpec::Kind::Color) {
+      p.kind = Paint::Kind::Solid;
+      p.color = c;
+    } else if (k == PaintSpec::Kind::CurrentColor) {
+      p.kind = Paint::Kind::Solid;
+      p.color = f.style.color;
+    } else {
+      p.kind = Paint::Kind::None;
+    }
+  };
+  if (spec.kind != PaintSpec::Kind::Url) {
+    simple(spec.kind, spec.color);
+    return p;
+  }
+  const auto it = ids_.find(spec.url);
+  if (it != ids_.end() && is_gradient_element(it->second)) {
+    Gradient g;
+    Rgba solid;
+    const GradientOutcome o =
+        resolve_gradient(it->second, contours_bbox(user), f.ctm, f.vp_w, f.vp_h, ids_, sheet_, warnings_, g, solid);
+    if (o == GradientOutcome::Gradient) {
+      p.kind = Paint::Kind::Gradient;
+      p.gradient = std::move(g);
+    } else if (o == GradientOutcome::Solid) {
+      p.kind = Paint::Kind::Solid;
+      p.color = solid;
+    }
+    return p;
+  }
+  if (it != ids_.end()) {
+    const char* n = it->second.name();
+    if (std::strncmp(n, "svg:", 4) == 0) n += 4;
+    warnings_.add(std::string("paint server <") + n + "> not supported (fallback colour or none used)");
+  } else {
+    warnings_.add("paint references a missing element (fallback colour or none used)");
+  }
+  if (spec.has_fallback) simple(spec.fallback, spec.fallback_color);
+  return p;
+}
+
+void SceneBuilder::emit(const pugi::xml_node& el, const std::string& name, std::vector<Contour> contours,
+                        const Frame& f) {
+  Path path;
+  path.id = el.attribute("id").value();
+  path.element = name;
+  if (name == "path")
+    if (const pugi::xml_attribute a = el.attribute("aniclipart:element")) path.element = a.value();
+  path.groups = groups_;
+  path.fill = resolve_paint(f.style.fill, f.style.fill_opacity, contours, f);
+  path.stroke = resolve_paint(f.style.stroke, f.style.stroke_opacity, contours, f);
+  path.fill_rule = f.style.fill_rule;
+  if (!f.style.visible) {
+    // visibility:hidden keeps the geometry (for rigging) but paints nothing.
+    path.fill.kind = Paint::Kind::None;
+    path.stroke.kind = Paint::Kind::None;
+    path.fill.gradient = Gradient{};
+    path.stroke.gradient = Gradient{};
+  }
+
+  const bool identity = f.ctm == Affine{};
+  const double lim = options_.max_coordinate;
+  for (Contour& c : contours) {
+    points_ += c.points.size();
+    for (Vec2& p : c.points) {
+      if (!identity) p = f.ctm.apply(p);
+      if (!(std::fabs(p.x) <= lim) || !(std::fabs(p.y) <= lim))
+        fail(el, str_cat("coordinates out of range (", p.x, ", ", p.y, "): the limit is ", lim, " pixels"));
+    }
+  }
+  if (points_ > options_.max_points)
+    fail(el, str_cat("the document has more than ", options_.max_points, " Bézier points"));
+  path.contours = std::move(contours);
+
+  const double diag = std::sqrt((f.vp_w * f.vp_w + f.vp_h * f.vp_h) / 2);
+  const double scale = identity ? 1.0 : std::sqrt(std::fabs(f.ctm.det()));
+  const double fs = f.style.font_size;
+  StrokeStyle& ss = path.stroke_style;
+  ss.width = length_to_px(f.style.stroke_width, fs, diag) * scale;
+  ss.cap = f.style.cap;
+  ss.join = f.style.join;
+  ss.miter_limit = f.style.miter_limit;
+  double dash_sum = 0;
+  for (const Length& l : f.style.dasharray) {
+    ss.dashes.push_back(length_to_px(l, fs, diag) * scale);
+    dash_sum += ss.dashes.back();
+  }
+  if (!(dash_sum > 0)) ss.dashes.clear();
+  if (ss.dashes.size() % 2 == 1) {
+    const size_t n = ss.dashes.size();
+    for (size_t i = 0; i < n; ++i) ss.dashes.push_back(ss.dashes[i]);
+  }
+  ss.dash_offset = ss.dashes.empty() ? 0 : length_to_px(f.style.dash_offset, fs, diag) * scale;
+  if (!std::isfinite(ss.width) || !std::isfinite(ss.dash_offset) || !std::isfinite(dash_sum))
+    fail(el, "stroke width or dashes out of range");
+  path.opacity = static_cast<float>(f.style.opacity);
+  path.opacity_group = materialize_opacity_groups();
+  scene_.paths.push_back(std::move(path));
+}
+
+}  // namespace aniclipart::svg::detail

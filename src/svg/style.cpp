@@ -1,0 +1,284 @@
+#include "svg/style.h"
+
+#include <algorithm>
+#include <array>
+#include <cstring>
+
+#include "aniclipart/svg/parse_color.h"
+#include "svg/number_lexer.h"
+
+namespace aniclipart::svg::detail {
+
+namespace {
+
+enum Prop {
+  kFill, kFillOpacity, kFillRule, kStroke, kStrokeWidth, kStrokeOpacity, kStrokeLinecap, kStrokeLinejoin,
+  kStrokeMiterlimit, kStrokeDasharray, kStrokeDashoffset, kOpacity, kColor, kDisplay, kVisibility,
+  kStopColor, kStopOpacity, kFontSize, kFilter, kMask, kClipPath, kMarker, kMarkerStart, kMarkerMid,
+  kMarkerEnd, kPaintOrder, kPropCount
+};
+
+const char* const kPropNames[kPropCount] = {
+    "fill", "fill-opacity", "fill-rule", "stroke", "stroke-width", "stroke-opacity", "stroke-linecap",
+    "stroke-linejoin", "stroke-miterlimit", "stroke-dasharray", "stroke-dashoffset", "opacity", "color",
+    "display", "visibility", "stop-color", "stop-opacity", "font-size", "filter", "mask", "clip-path",
+    "marker", "marker-start", "marker-mid", "marker-end", "paint-order"};
+
+int prop_index(std::string_view name) {
+  for (int i = 0; i < kPropCount; ++i)
+    if (name == kPropNames[i]) return i;
+  return -1;
+}
+
+struct Winner {
+  const std::string* value = nullptr;
+  int tier = -1;
+  int specificity = 0;
+  size_t order = 0;
+};
+
+void offer(Winner& w, const std::string* value, int tier, int specificity, size_t order) {
+  if (w.value == nullptr || tier > w.tier || (tier == w.tier && specificity > w.specificity) ||
+      (tier == w.tier && specificity == w.specificity && order >= w.order)) {
+    w = Winner{value, tier, specificity, order};
+  }
+}
+
+bool parse_opacity(const std::string& v, double& out) {
+  Cursor c(v);
+  skip_ws(c);
+  double x;
+  if (read_number(c, x) != NumberStatus::Ok) return false;
+  if (c.peek() == '%') {
+    x /= 100;
+    ++c.p;
+  }
+  skip_ws(c);
+  if (!c.at_end()) return false;
+  out = std::clamp(x, 0.0, 1.0);
+  return true;
+}
+
+bool parse_nonneg_length(const std::string& v, Length& out) {
+  Length l;
+  if (parse_length(v, l) != LengthStatus::Ok || l.value < 0) return false;
+  out = l;
+  return true;
+}
+
+bool parse_dasharray(const std::string& v, std::vector<Length>& out) {
+  if (trim(v) == "none") {
+    out.clear();
+    return true;
+  }
+  std::vector<Length> r;
+  Cursor c(v);
+  skip_ws(c);
+  while (!c.at_end()) {
+    const char* b = c.p;
+    while (!c.at_end() && !is_ws(c.peek()) && c.peek() != ',') ++c.p;
+    Length l;
+    if (!parse_nonneg_length(std::string(b, c.p), l)) return false;
+    r.push_back(l);
+    skip_comma_ws(c);
+  }
+  if (r.empty()) return false;
+  out = std::move(r);
+  return true;
+}
+
+bool parse_simple_paint(std::string_view t, PaintSpec::Kind& kind, Rgba& color) {
+  if (t == "none") {
+    kind = PaintSpec::Kind::None;
+    return true;
+  }
+  if (iequals(t, "currentColor")) {
+    kind = PaintSpec::Kind::CurrentColor;
+    return true;
+  }
+  // Drop an SVG 1.1 ICC colour specification: "#abc icc-color(...)".
+  const size_t icc = t.find("icc-color(");
+  if (icc != std::string_view::npos) t = trim(t.substr(0, icc));
+  const auto col = parse_color(t);
+  if (!col) return false;
+  kind = PaintSpec::Kind::Color;
+  color = *col;
+  return true;
+}
+
+}  // namespace
+
+bool is_known_property(const std::string& name) { return prop_index(name) >= 0; }
+
+bool parse_paint(const std::string& text, PaintSpec& out) {
+  const std::string_view t = trim(text);
+  PaintSpec p;
+  if (t.size() > 4 && iequals(t.substr(0, 4), "url(")) {
+    const size_t close = t.find(')');
+    if (close == std::string_view::npos) return false;
+    std::string_view ref = trim(t.substr(4, close - 4));
+    if (ref.size() >= 2 && (ref.front() == '"' || ref.front() == '\'') && ref.back() == ref.front())
+      ref = trim(ref.substr(1, ref.size() - 2));
+    if (ref.empty() || ref[0] != '#') {
+      // External references are not followed; treated like a missing element.
+      p.url = std::string(ref);
+    } else {
+      p.url = std::string(ref.substr(1));
+    }
+    p.kind = PaintSpec::Kind::Url;
+    const std::string_view rest = trim(t.substr(close + 1));
+    if (!rest.empty()) {
+      if (!parse_simple_paint(rest, p.fallback, p.fallback_color)) return false;
+      p.has_fallback = true;
+    }
+    out = p;
+    return true;
+  }
+  if (!parse_simple_paint(t, p.kind, p.color)) return false;
+  out = p;
+  return true;
+}
+
+ComputedStyle compute_style(const ComputedStyle& parent, const pugi::xml_node& element, const Stylesheet& sheet,
+                            Warnings& warnings) {
+  ComputedStyle s = parent;
+  // Reset the non-inherited properties to their initial values.
+  s.opacity = 1;
+  s.display = true;
+  s.stop_color = ComputedStyle{}.stop_color;
+  s.stop_opacity = 1;
+  s.filter.clear();
+  s.mask.clear();
+  s.clip_path.clear();
+
+  std::array<Winner, kPropCount> win{};
+  // Tier 0: presentation attributes.
+  std::vector<std::string> attr_values;
+  attr_values.reserve(8);
+  for (pugi::xml_attribute a = element.first_attribute(); a; a = a.next_attribute()) {
+    const int p = prop_index(a.name());
+    if (p < 0) continue;
+    attr_values.emplace_back(trim(a.value()));
+  }
+  {
+    size_t k = 0;
+    for (pugi::xml_attribute a = element.first_attribute(); a; a = a.next_attribute()) {
+      const int p = prop_index(a.name());
+      if (p < 0) continue;
+      offer(win[p], &attr_values[k++], 0, 0, 0);
+    }
+  }
+  // Tiers 1 and 3: style sheet rules.
+  std::vector<MatchedDeclaration> matched;
+  sheet.match(element, matched);
+  for (const MatchedDeclaration& m : matched) {
+    const int p = prop_index(m.decl->name);
+    if (p >= 0) offer(win[p], &m.decl->value, m.decl->important ? 3 : 1, m.specificity, m.order);
+  }
+  // Tiers 2 and 4: the style attribute.
+  std::vector<Declaration> inline_decls;
+  if (const pugi::xml_attribute st = element.attribute("style")) inline_decls = parse_declarations(st.value());
+  for (size_t k = 0; k < inline_decls.size(); ++k) {
+    const int p = prop_index(inline_decls[k].name);
+    if (p >= 0) offer(win[p], &inline_decls[k].value, inline_decls[k].important ? 4 : 2, 0, k);
+  }
+
+  // font-size first: em units of the other properties are resolved later against it.
+  for (int p : {static_cast<int>(kFontSize)}) {
+    if (!win[p].value) continue;
+    const std::string& v = *win[p].value;
+    if (v == "inherit") continue;
+    Length l;
+    if (parse_nonneg_length(v, l)) {
+      if (l.unit == Length::Unit::Percent) s.font_size = parent.font_size * l.value / 100;
+      else s.font_size = length_to_px(l, parent.font_size, parent.font_size);
+    }
+  }
+  for (int p = 0; p < kPropCount; ++p) {
+    if (!win[p].value || p == kFontSize) continue;
+    const std::string& v = *win[p].value;
+    bool ok = true;
+    if (v == "inherit") {
+      switch (p) {
+        case kOpacity: s.opacity = parent.opacity; break;
+        case kDisplay: s.display = parent.display; break;
+        case kStopColor: s.stop_color = parent.stop_color; break;
+        case kStopOpacity: s.stop_opacity = parent.stop_opacity; break;
+        case kFilter: s.filter = parent.filter; break;
+        case kMask: s.mask = parent.mask; break;
+        case kClipPath: s.clip_path = parent.clip_path; break;
+        default: break;  // inherited properties already hold the parent's value
+      }
+      continue;
+    }
+    switch (p) {
+      case kFill: ok = parse_paint(v, s.fill); break;
+      case kStroke: ok = parse_paint(v, s.stroke); break;
+      case kFillOpacity: ok = parse_opacity(v, s.fill_opacity); break;
+      case kStrokeOpacity: ok = parse_opacity(v, s.stroke_opacity); break;
+      case kOpacity: ok = parse_opacity(v, s.opacity); break;
+      case kStopOpacity: ok = parse_opacity(v, s.stop_opacity); break;
+      case kFillRule:
+        if (v == "nonzero") s.fill_rule = FillRule::NonZero;
+        else if (v == "evenodd") s.fill_rule = FillRule::EvenOdd;
+        else ok = false;
+        break;
+      case kStrokeWidth: ok = parse_nonneg_length(v, s.stroke_width); break;
+      case kStrokeLinecap:
+        if (v == "butt") s.cap = LineCap::Butt;
+        else if (v == "round") s.cap = LineCap::Round;
+        else if (v == "square") s.cap = LineCap::Square;
+        else ok = false;
+        break;
+      case kStrokeLinejoin:
+        if (v == "miter" || v == "miter-clip" || v == "arcs") s.join = LineJoin::Miter;
+        else if (v == "round") s.join = LineJoin::Round;
+        else if (v == "bevel") s.join = LineJoin::Bevel;
+        else ok = false;
+        break;
+      case kStrokeMiterlimit: {
+        double m;
+        ok = parse_number_exact(v, m) == NumberStatus::Ok && m >= 1;
+        if (ok) s.miter_limit = m;
+        break;
+      }
+      case kStrokeDasharray: ok = parse_dasharray(v, s.dasharray); break;
+      case kStrokeDashoffset: {
+        Length l;
+        ok = parse_length(v, l) == LengthStatus::Ok;
+        if (ok) s.dash_offset = l;
+        break;
+      }
+      case kColor: {
+        const auto c = parse_color(v);
+        if (c) s.color = *c;
+        else if (!iequals(trim(v), "currentColor")) ok = false;
+        break;
+      }
+      case kStopColor: {
+        PaintSpec ps;
+        ok = parse_simple_paint(trim(v), ps.kind, ps.color) && ps.kind != PaintSpec::Kind::None;
+        if (ok) s.stop_color = ps;
+        break;
+      }
+      case kDisplay: s.display = trim(v) != "none"; break;
+      case kVisibility:
+        if (v == "visible") s.visible = true;
+        else if (v == "hidden" || v == "collapse") s.visible = false;
+        else ok = false;
+        break;
+      case kFilter: s.filter = v == "none" ? "" : v; break;
+      case kMask: s.mask = v == "none" ? "" : v; break;
+      case kClipPath: s.clip_path = v == "none" ? "" : v; break;
+      case kMarker: case kMarkerStart: case kMarkerMid: case kMarkerEnd:
+        if (v != "none") s.marker = v;
+        break;
+      case kPaintOrder: s.paint_order = (v == "normal" || v == "fill" || v == "fill stroke") ? "" : v; break;
+      default: break;
+    }
+    if (!ok) warnings.add(std::string("invalid value for property '") + kPropNames[p] + "' ignored");
+  }
+  return s;
+}
+
+}  // namespace aniclipart::svg::detail

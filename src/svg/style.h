@@ -1,0 +1,64 @@
+// Computed style of an SVG element: the cascade (presentation attributes < style sheet rules by
+// specificity and order < style attribute, with !important), inheritance and the `inherit`
+// keyword, for the properties the scene uses. Internal.
+#pragma once
+
+#include <pugixml.hpp>
+
+#include <string>
+#include <vector>
+
+#include "aniclipart/svg/length.h"
+#include "aniclipart/svg/scene.h"
+#include "svg/css_stylesheet.h"
+#include "svg/warnings.h"
+
+namespace aniclipart::svg::detail {
+
+/// A fill or stroke value before resolution against paint servers.
+struct PaintSpec {
+  enum class Kind { None, Color, CurrentColor, Url };
+  Kind kind = Kind::None;
+  Rgba color;
+  std::string url;                    ///< Kind::Url: the referenced id (without '#')
+  Kind fallback = Kind::None;         ///< Kind::Url: what to use when the reference fails
+  Rgba fallback_color;
+  bool has_fallback = false;
+};
+
+/// Parses a <paint>: none, currentColor, a colour, url(#id) [fallback]. False when invalid.
+bool parse_paint(const std::string& text, PaintSpec& out);
+
+struct ComputedStyle {
+  // Inherited properties.
+  PaintSpec fill{PaintSpec::Kind::Color, Rgba{0, 0, 0, 1}, {}, PaintSpec::Kind::None, {}, false};
+  PaintSpec stroke;
+  double fill_opacity = 1, stroke_opacity = 1;
+  FillRule fill_rule = FillRule::NonZero;
+  Length stroke_width{1, Length::Unit::None};
+  LineCap cap = LineCap::Butt;
+  LineJoin join = LineJoin::Miter;
+  double miter_limit = 4;
+  std::vector<Length> dasharray;  ///< empty: none
+  Length dash_offset{0, Length::Unit::None};
+  Rgba color{0, 0, 0, 1};
+  bool visible = true;
+  double font_size = 12;  ///< px
+  // Not inherited.
+  double opacity = 1;
+  bool display = true;
+  PaintSpec stop_color{PaintSpec::Kind::Color, Rgba{0, 0, 0, 1}, {}, PaintSpec::Kind::None, {}, false};
+  double stop_opacity = 1;
+  std::string filter, mask, clip_path, marker;  ///< non-"none" values of unsupported properties
+  std::string paint_order;                      ///< non-"normal" paint-order
+};
+
+/// The style of `element` given its parent's computed style. Invalid values are ignored (the
+/// property keeps its inherited or initial value) and counted in `warnings`.
+ComputedStyle compute_style(const ComputedStyle& parent, const pugi::xml_node& element, const Stylesheet& sheet,
+                            Warnings& warnings);
+
+/// True for the property names this module reads (used to pick presentation attributes).
+bool is_known_property(const std::string& name);
+
+}  // namespace aniclipart::svg::detail

@@ -1,0 +1,248 @@
+#include "aniclipart/svg/write_svg.h"
+
+#include <charconv>
+#include <cmath>
+#include <map>
+#include <string>
+#include <vector>
+
+
+namespace aniclipart::svg {
+
+namespace {
+
+// Shortest decimal that parses back to exactly `v`.
+void put_number(std::string& out, double v) {
+  char buf[32];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);
+  out.append(buf, r.ptr);
+}
+std::string num(double v) {
+  std::string s;
+  put_number(s, v);
+  return s;
+}
+
+std::string escape(const std::string& s) {
+  std::string o;
+  for (char ch : s) {
+    switch (ch) {
+      case '&': o += "&amp;"; break;
+      case '<': o += "&lt;"; break;
+      case '>': o += "&gt;"; break;
+      case '"': o += "&quot;"; break;
+      case '\n': o += "&#10;"; break;
+      case '\r': o += "&#13;"; break;
+      case '\t': o += "&#9;"; break;
+      default: o += ch;
+    }
+  }
+  return o;
+}
+
+// The colour without alpha, in a form the reader turns back into the same floats.
+std::string rgb_text(const Rgba& c) {
+  bool bytes = true;
+  int v[3];
+  const float ch[3] = {c.r, c.g, c.b};
+  for (int i = 0; i < 3; ++i) {
+    v[i] = static_cast<int>(std::lround(static_cast<double>(ch[i]) * 255));
+    if (v[i] < 0 || v[i] > 255 || static_cast<float>(v[i] / 255.0) != ch[i]) bytes = false;
+  }
+  if (bytes) {
+    char buf[8];
+    static const char* hex = "0123456789abcdef";
+    buf[0] = '#';
+    for (int i = 0; i < 3; ++i) {
+      buf[1 + 2 * i] = hex[v[i] >> 4];
+      buf[2 + 2 * i] = hex[v[i] & 15];
+    }
+    return std::string(buf, 7);
+  }
+  return "rgb(" + num(static_cast<double>(c.r) * 100) + "%," + num(static_cast<double>(c.g) * 100) + "%," +
+         num(static_cast<double>(c.b) * 100) + "%)";
+}
+
+std::string color_text(const Rgba& c) {
+  if (c.a == 1) return rgb_text(c);
+  const std::string rgb = rgb_text(c);
+  if (rgb[0] == '#') {
+    // rgba() with byte channels as percentages would not be exact; use them as numbers.
+    int v[3] = {std::stoi(rgb.substr(1, 2), nullptr, 16), std::stoi(rgb.substr(3, 2), nullptr, 16),
+                std::stoi(rgb.substr(5, 2), nullptr, 16)};
+    return "rgba(" + std::to_string(v[0]) + "," + std::to_string(v[1]) + "," + std::to_string(v[2]) + "," +
+           num(static_cast<double>(c.a)) + ")";
+  }
+  return "rgba" + rgb.substr(3, rgb.size() - 4) + "," + num(static_cast<double>(c.a)) + ")";
+}
+
+std::string gradient_id(size_t i) { return "aniclipart-gradient-" + std::to_string(i); }
+
+void write_gradient(std::string& o, const Gradient& g, const std::string& xml_id) {
+  const bool lin = g.type == Gradient::Type::Linear;
+  o += lin ? "<linearGradient" : "<radialGradient";
+  o += " id=\"" + xml_id + "\" aniclipart:id=\"" + escape(g.id) + "\" gradientUnits=\"userSpaceOnUse\"";
+  if (lin) {
+    o += " x1=\"" + num(g.p0.x) + "\" y1=\"" + num(g.p0.y) + "\" x2=\"" + num(g.p1.x) + "\" y2=\"" + num(g.p1.y) + "\"";
+  } else {
+    o += " cx=\"" + num(g.center.x) + "\" cy=\"" + num(g.center.y) + "\" r=\"" + num(g.radius) + "\" fx=\"" +
+         num(g.focal.x) + "\" fy=\"" + num(g.focal.y) + "\" fr=\"" + num(g.focal_radius) + "\"";
+  }
+  const Affine& m = g.to_canvas;
+  o += " gradientTransform=\"matrix(" + num(m.a) + " " + num(m.b) + " " + num(m.c) + " " + num(m.d) + " " + num(m.e) +
+       " " + num(m.f) + ")\"";
+  o += " spreadMethod=\"";
+  o += g.spread == Spread::Pad ? "pad" : g.spread == Spread::Reflect ? "reflect" : "repeat";
+  o += "\">\n";
+  for (const GradientStop& s : g.stops) {
+    Rgba c = s.color;
+    const float a = c.a;
+    c.a = 1;
+    o += "  <stop offset=\"" + num(s.offset) + "\" stop-color=\"" + rgb_text(c) + "\" stop-opacity=\"" +
+         num(static_cast<double>(a)) + "\"/>\n";
+  }
+  o += lin ? "</linearGradient>\n" : "</radialGradient>\n";
+}
+
+// Distinct gradients, each written once; identity is the written text itself.
+struct GradientTable {
+  std::map<std::string, size_t> index;
+  std::vector<std::string> texts;  // with the placeholder id "@ID@"
+  size_t index_of(const Gradient& g) {
+    std::string t;
+    write_gradient(t, g, "@ID@");
+    auto it = index.find(t);
+    if (it != index.end()) return it->second;
+    index.emplace(t, texts.size());
+    texts.push_back(std::move(t));
+    return texts.size() - 1;
+  }
+};
+
+std::string paint_text(const Paint& p, GradientTable& table) {
+  switch (p.kind) {
+    case Paint::Kind::None: return "none";
+    case Paint::Kind::Solid: return color_text(p.color);
+    case Paint::Kind::Gradient: return "url(#" + gradient_id(table.index_of(p.gradient)) + ")";
+  }
+  return "none";
+}
+
+void put_path_data(std::string& o, const std::vector<Contour>& contours) {
+  bool first = true;
+  for (const Contour& c : contours) {
+    if (c.points.empty()) continue;
+    if (!first) o += ' ';
+    first = false;
+    o += 'M';
+    put_number(o, c.points[0].x);
+    o += ' ';
+    put_number(o, c.points[0].y);
+    for (size_t i = 1; i + 2 < c.points.size(); i += 3) {
+      o += 'C';
+      for (int k = 0; k < 3; ++k) {
+        if (k) o += ' ';
+        put_number(o, c.points[i + k].x);
+        o += ' ';
+        put_number(o, c.points[i + k].y);
+      }
+    }
+    if (c.closed) o += 'Z';
+  }
+}
+
+struct Frame {
+  std::string id;
+  int opacity_group;  // -1: plain group
+  bool operator==(const Frame& f) const { return id == f.id && opacity_group == f.opacity_group; }
+};
+
+std::vector<Frame> frames_of(const Path& p, const Scene& s) {
+  std::vector<int> chain;
+  for (int g = p.opacity_group; g >= 0 && g < static_cast<int>(s.opacity_groups.size()) && chain.size() < 10000;
+       g = s.opacity_groups[static_cast<size_t>(g)].parent)
+    chain.insert(chain.begin(), g);
+  std::vector<Frame> frames;
+  size_t j = 0;
+  for (const std::string& id : p.groups) {
+    if (j < chain.size() && s.opacity_groups[static_cast<size_t>(chain[j])].id == id) {
+      frames.push_back({id, chain[j]});
+      ++j;
+    } else {
+      frames.push_back({id, -1});
+    }
+  }
+  for (; j < chain.size(); ++j) frames.push_back({s.opacity_groups[static_cast<size_t>(chain[j])].id, chain[j]});
+  return frames;
+}
+
+}  // namespace
+
+std::string write_svg(const Scene& scene) {
+  GradientTable table;
+  std::string body;
+  std::vector<Frame> open;
+  for (const Path& p : scene.paths) {
+    const std::vector<Frame> frames = frames_of(p, scene);
+    size_t k = 0;
+    while (k < open.size() && k < frames.size() && open[k] == frames[k]) ++k;
+    while (open.size() > k) {
+      open.pop_back();
+      body += "</g>\n";
+    }
+    for (; k < frames.size(); ++k) {
+      body += "<g";
+      if (!frames[k].id.empty()) body += " id=\"" + escape(frames[k].id) + "\"";
+      if (frames[k].opacity_group >= 0)
+        body += " opacity=\"" +
+                num(static_cast<double>(scene.opacity_groups[static_cast<size_t>(frames[k].opacity_group)].opacity)) +
+                "\"";
+      body += ">\n";
+      open.push_back(frames[k]);
+    }
+    body += "<path";
+    if (!p.id.empty()) body += " id=\"" + escape(p.id) + "\"";
+    if (p.element != "path") body += " aniclipart:element=\"" + escape(p.element) + "\"";
+    body += " d=\"";
+    put_path_data(body, p.contours);
+    body += "\" fill=\"" + paint_text(p.fill, table) + "\" fill-opacity=\"" + num(static_cast<double>(p.fill.opacity)) +
+            "\" fill-rule=\"" + (p.fill_rule == FillRule::NonZero ? "nonzero" : "evenodd") + "\"";
+    body += " stroke=\"" + paint_text(p.stroke, table) + "\" stroke-opacity=\"" +
+            num(static_cast<double>(p.stroke.opacity)) + "\"";
+    const StrokeStyle& st = p.stroke_style;
+    body += " stroke-width=\"" + num(st.width) + "\" stroke-linecap=\"";
+    body += st.cap == LineCap::Butt ? "butt" : st.cap == LineCap::Round ? "round" : "square";
+    body += "\" stroke-linejoin=\"";
+    body += st.join == LineJoin::Miter ? "miter" : st.join == LineJoin::Round ? "round" : "bevel";
+    body += "\" stroke-miterlimit=\"" + num(st.miter_limit) + "\" stroke-dasharray=\"";
+    if (st.dashes.empty()) {
+      body += "none";
+    } else {
+      for (size_t i = 0; i < st.dashes.size(); ++i) body += (i ? " " : "") + num(st.dashes[i]);
+    }
+    body += "\" stroke-dashoffset=\"" + num(st.dash_offset) + "\" opacity=\"" + num(static_cast<double>(p.opacity)) +
+            "\"/>\n";
+  }
+  while (!open.empty()) {
+    open.pop_back();
+    body += "</g>\n";
+  }
+  std::string o = "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n";
+  o += "<svg xmlns=\"http://www.w3.org/2000/svg\" xmlns:aniclipart=\"urn:aniclipart:svg\" width=\"" +
+       num(scene.width) + "\" height=\"" + num(scene.height) + "\" viewBox=\"0 0 " + num(scene.width) + " " +
+       num(scene.height) + "\">\n";
+  if (!table.texts.empty()) {
+    o += "<defs>\n";
+    for (size_t i = 0; i < table.texts.size(); ++i) {
+      std::string t = table.texts[i];
+      t.replace(t.find("@ID@"), 4, gradient_id(i));
+      o += t;
+    }
+    o += "</defs>\n";
+  }
+  o += body;
+  o += "</svg>\n";
+  return o;
+}
+
+}  // namespace aniclipart::svg
