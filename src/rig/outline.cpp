@@ -103,12 +103,41 @@ bool ring_is_simple(const std::vector<svg::Vec2>& ring) {
         const svg::Vec2 p = (i + 1) % n == j ? a : b;
         const svg::Vec2 q = (i + 1) % n == j ? d : c;
         if (orient(p, shared, q) == 0 && svg::dot(p - shared, q - shared) > 0) return false;
-        if (n == 3) continue;
         continue;
       }
       if (segments_touch(a, b, c, d)) return false;
     }
   }
+  return true;
+}
+
+bool outlines_are_simple(const std::vector<OutlinePolygon>& polygons) {
+  std::vector<const std::vector<svg::Vec2>*> rings;
+  for (const auto& p : polygons) {
+    rings.push_back(&p.outer);
+    for (const auto& h : p.holes) rings.push_back(&h);
+  }
+  for (const auto* r : rings)
+    if (!ring_is_simple(*r)) return false;
+  // Edges of different rings must not touch: sweep over bounding boxes sorted by min x.
+  struct Box { double x0, x1, y0, y1; size_t ring, i; };
+  std::vector<Box> boxes;
+  for (size_t k = 0; k < rings.size(); ++k) {
+    const auto& r = *rings[k];
+    for (size_t i = 0; i < r.size(); ++i) {
+      const svg::Vec2 a = r[i], b = r[(i + 1) % r.size()];
+      boxes.push_back({std::min(a.x, b.x), std::max(a.x, b.x), std::min(a.y, b.y), std::max(a.y, b.y), k, i});
+    }
+  }
+  std::sort(boxes.begin(), boxes.end(), [](const Box& l, const Box& r) { return l.x0 < r.x0; });
+  for (size_t u = 0; u < boxes.size(); ++u)
+    for (size_t v = u + 1; v < boxes.size() && boxes[v].x0 <= boxes[u].x1; ++v) {
+      const Box &bu = boxes[u], &bv = boxes[v];
+      if (bu.ring == bv.ring || bv.y0 > bu.y1 || bu.y0 > bv.y1) continue;
+      const auto& ru = *rings[bu.ring];
+      const auto& rv = *rings[bv.ring];
+      if (segments_touch(ru[bu.i], ru[(bu.i + 1) % ru.size()], rv[bv.i], rv[(bv.i + 1) % rv.size()])) return false;
+    }
   return true;
 }
 

@@ -111,21 +111,19 @@ struct LayerMesh {
 // Grows the layer's coverage until every point of `contours` and every keypoint lies strictly inside
 // simple outline rings, then traces it.
 std::vector<OutlinePolygon> grown_outline(const Mask& silhouette, const std::vector<svg::Contour>& contours,
+                                          const std::vector<svg::Contour>& bridges,
                                           const std::vector<svg::Vec2>& keypoints, const RigOptions& o,
                                           const std::string& source) {
   const std::vector<svg::Vec2> pts = contour_points(contours);
   Mask base = silhouette;
   const double eps_px = o.mesh_epsilon * silhouette.scale;
   cover_points(base, contours, keypoints, 1.0);
+  cover_points(base, bridges, {}, 1.0);
   for (int attempt = 0; attempt < 8; ++attempt) {
     const int r = static_cast<int>(std::ceil(eps_px)) + 2 + 2 * attempt;
     const Mask grown = dilate_mask(base, r);
     std::vector<OutlinePolygon> polys = trace_outlines(grown, o.mesh_epsilon, 0.0, o.min_region_area);
-    bool ok = !polys.empty();
-    for (const auto& p : polys) {
-      ok = ok && ring_is_simple(p.outer);
-      for (const auto& h : p.holes) ok = ok && ring_is_simple(h);
-    }
+    bool ok = !polys.empty() && outlines_are_simple(polys);
     for (size_t i = 0; ok && i < pts.size(); ++i) {
       const int k = polygon_of(polys, pts[i]);
       ok = k >= 0 && distance_to_outline(polys[k], pts[i]) > 1e-3;
@@ -156,43 +154,56 @@ KeypointInput detect_keypoints(const svg::Scene& scene, const std::vector<int>& 
   std::vector<OutlinePolygon> outlines =
       trace_outlines(open_mask(mask, 1), o.skeleton_epsilon, o.min_region_area, o.min_region_area);
   if (outlines.empty()) outlines = trace_outlines(mask, o.skeleton_epsilon, 0.0, o.min_region_area);
+  if (outlines.empty()) return kp;
+  // Regions by decreasing area: the budget of max_keypoints goes to the largest first.
+  std::vector<size_t> order(outlines.size());
+  std::vector<double> area(outlines.size());
+  for (size_t i = 0; i < outlines.size(); ++i) {
+    order[i] = i;
+    area[i] = signed_area(outlines[i].outer);
+    for (const auto& h : outlines[i].holes) area[i] += signed_area(h);
+  }
+  std::stable_sort(order.begin(), order.end(), [&](size_t l, size_t r) { return area[l] > area[r]; });
   SkeletonGraph graph;
-  for (const auto& poly : outlines) {
-    const SkeletonGraph g = interior_skeleton(poly);
+  std::vector<int> region_of;  // region of each graph node
+  for (size_t i : order) {
+    const SkeletonGraph g = interior_skeleton(outlines[i]);
     const int base = static_cast<int>(graph.nodes.size());
     graph.nodes.insert(graph.nodes.end(), g.nodes.begin(), g.nodes.end());
+    region_of.insert(region_of.end(), g.nodes.size(), static_cast<int>(i));
     for (const auto& e : g.edges) graph.edges.push_back({e[0] + base, e[1] + base});
   }
   SkeletonGraph collapsed;
   double rho = o.rho;
-  for (int attempt = 0; attempt < 8; ++attempt, rho *= 1.5) {
+  for (int attempt = 0; attempt < 6; ++attempt, rho *= 1.5) {
     collapsed = collapse_short_edges(graph, rho, o.collapse_rounds);
     if (static_cast<int>(collapsed.nodes.size()) <= o.max_keypoints) break;
   }
-  kp.keypoints = collapsed.nodes;
-  kp.bones = collapsed.edges;
-  // Regions whose skeleton gave fewer than two points get points on their long axis.
-  for (const auto& poly : outlines) {
-    int inside = 0;
-    for (const auto& p : kp.keypoints) inside += point_in_outline(poly, p);
-    if (inside < 2 && static_cast<int>(kp.keypoints.size()) + 3 <= std::max(o.max_keypoints, 3)) {
-      // Drop the lone point, if any, so the axis star replaces it.
-      if (inside == 1) {
-        KeypointInput kept;
-        std::vector<int> remap(kp.keypoints.size(), -1);
-        for (size_t i = 0; i < kp.keypoints.size(); ++i)
-          if (!point_in_outline(poly, kp.keypoints[i])) {
-            remap[i] = static_cast<int>(kept.keypoints.size());
-            kept.keypoints.push_back(kp.keypoints[i]);
-          }
-        for (const auto& b : kp.bones)
-          if (remap[b[0]] >= 0 && remap[b[1]] >= 0) kept.bones.push_back({remap[b[0]], remap[b[1]]});
-        kp = kept;
+  // Collapsed nodes stay inside their region (collapse never joins two components).
+  std::vector<int> node_region(collapsed.nodes.size(), -1);
+  for (size_t n = 0; n < collapsed.nodes.size(); ++n) node_region[n] = polygon_of(outlines, collapsed.nodes[n]);
+  const int budget = std::max(o.max_keypoints, 3);
+  std::vector<int> remap(collapsed.nodes.size(), -1);
+  for (size_t i : order) {
+    std::vector<int> nodes;
+    for (size_t n = 0; n < collapsed.nodes.size(); ++n)
+      if (node_region[n] == static_cast<int>(i)) nodes.push_back(static_cast<int>(n));
+    const int have = static_cast<int>(kp.keypoints.size());
+    if (nodes.size() >= 2) {
+      if (have + static_cast<int>(nodes.size()) > budget) continue;  // left to the mesh stage's bridges
+      for (int n : nodes) {
+        remap[n] = static_cast<int>(kp.keypoints.size());
+        kp.keypoints.push_back(collapsed.nodes[n]);
       }
-      append_axis(poly, kp);
+    } else if (have + 3 <= budget) {
+      append_axis(outlines[i], kp);  // no usable skeleton: three points on the long axis
     }
   }
+  for (const auto& e : collapsed.edges)
+    if (remap[e[0]] >= 0 && remap[e[1]] >= 0) kp.bones.push_back({remap[e[0]], remap[e[1]]});
+  std::sort(kp.bones.begin(), kp.bones.end());
   split_bones_to(kp, outlines, 3);
+  if (kp.keypoints.size() < 3) append_axis(outlines[order[0]], kp);
   return kp;
 }
 
@@ -274,32 +285,49 @@ Rig rig_scene(const svg::Scene& scene, const RigOptions& o, const KeypointInput*
     }
     std::vector<svg::Contour> contours;
     for (int p : spec.paths) contours.insert(contours.end(), scene.paths[p].contours.begin(), scene.paths[p].contours.end());
-    std::vector<OutlinePolygon> outlines = grown_outline(mask, contours, handles, o, source);
-    // Automatic rigs: every mesh component needs two handles (ARAP's similarity step is singular otherwise).
-    if (!given) {
-      for (const auto& poly : outlines) {
-        int inside = 0;
-        for (const auto& h : handles) inside += point_in_outline(poly, h);
-        if (inside >= 2) continue;
-        KeypointInput extra;
-        extra.keypoints = handles;
-        append_axis(poly, extra);
-        const int base = static_cast<int>(rig.keypoints.size()) - static_cast<int>(handles.size());
-        for (size_t i = handles.size(); i < extra.keypoints.size(); ++i) {
-          layer.keypoint_indices.push_back(static_cast<int>(rig.keypoints.size()));
-          rig.keypoints.push_back(extra.keypoints[i]);
-        }
-        for (const auto& b : extra.bones) rig.bones.push_back({b[0] + base, b[1] + base});
-        handles = extra.keypoints;
-      }
-    } else {
+    // Mesh parts holding fewer than two handles are tied to the nearest part that holds two or more
+    // by a bridge (ARAP's similarity step needs two handles per connected part).
+    std::vector<svg::Contour> bridges;
+    std::vector<OutlinePolygon> outlines;
+    for (int round = 0;; ++round) {
+      outlines = grown_outline(mask, contours, bridges, handles, o, source);
+      std::vector<int> lacking, rich;
       for (size_t pi = 0; pi < outlines.size(); ++pi) {
         int inside = 0;
         for (const auto& h : handles) inside += point_in_outline(outlines[pi], h);
-        if (inside < 2)
-          rig.warnings.push_back(where + str_cat("mesh part ", pi, " holds ", inside,
-                                                 " keypoint(s); it needs two to be posed rigidly"));
+        (inside >= 2 ? rich : lacking).push_back(static_cast<int>(pi));
       }
+      if (lacking.empty()) break;
+      if (round >= 3 || rich.empty()) {
+        if (!given) {
+          // Nothing to tie to: give each part its own axis handles.
+          KeypointInput extra{handles, {}};
+          for (int pi : lacking) append_axis(outlines[pi], extra);
+          const int base = static_cast<int>(rig.keypoints.size()) - static_cast<int>(handles.size());
+          for (size_t i = handles.size(); i < extra.keypoints.size(); ++i) {
+            layer.keypoint_indices.push_back(static_cast<int>(rig.keypoints.size()));
+            rig.keypoints.push_back(extra.keypoints[i]);
+          }
+          for (const auto& b : extra.bones) rig.bones.push_back({b[0] + base, b[1] + base});
+          handles = extra.keypoints;
+        } else {
+          for (int pi : lacking)
+            rig.warnings.push_back(where + str_cat("mesh part ", pi, " holds fewer than two keypoints; it cannot be posed rigidly"));
+        }
+        break;
+      }
+      for (int pi : lacking) {
+        double best = std::numeric_limits<double>::infinity();
+        svg::Vec2 pa, pb;
+        for (const auto& u : outlines[pi].outer)
+          for (int ri : rich)
+            for (const auto& v : outlines[ri].outer)
+              if (svg::length(u - v) < best) best = svg::length(u - v), pa = u, pb = v;
+        svg::Contour bridge;
+        bridge.points = {pa, pa + (1.0 / 3) * (pb - pa), pa + (2.0 / 3) * (pb - pa), pb};
+        bridges.push_back(bridge);
+      }
+      rig.warnings.push_back(where + str_cat(lacking.size(), " mesh part(s) with fewer than two keypoints tied to a neighbour"));
     }
     TriangulateOptions to;
     to.min_angle = o.min_angle;

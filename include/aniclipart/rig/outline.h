@@ -35,4 +35,8 @@ double distance_to_outline(const OutlinePolygon& poly, svg::Vec2 p);
 /// True when the ring has no repeated vertex and no two non-adjacent edges touch or cross.
 bool ring_is_simple(const std::vector<svg::Vec2>& ring);
 
+/// True when every ring of every polygon is simple and no two rings touch or cross (so a
+/// constrained triangulation of all of them needs no intersection points).
+bool outlines_are_simple(const std::vector<OutlinePolygon>& polygons);
+
 }  // namespace aniclipart::rig
