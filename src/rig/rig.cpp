@@ -121,7 +121,7 @@ std::vector<OutlinePolygon> grown_outline(const Mask& silhouette, const std::vec
   cover_points(base, bridges, {}, 1.0);
   for (int attempt = 0; attempt < 8; ++attempt) {
     const int r = static_cast<int>(std::ceil(eps_px)) + 2 + 2 * attempt;
-    const Mask grown = dilate_mask(base, r);
+    const Mask grown = close_mask(dilate_mask(base, r), 2);
     std::vector<OutlinePolygon> polys = trace_outlines(grown, o.mesh_epsilon, 0.0, o.min_region_area);
     bool ok = !polys.empty() && outlines_are_simple(polys);
     for (size_t i = 0; ok && i < pts.size(); ++i) {

@@ -147,6 +147,17 @@ Mask open_mask(const Mask& mask, int radius) {
   return r;
 }
 
+Mask close_mask(const Mask& mask, int radius) {
+  Mask r = mask;
+  if (radius <= 0) return r;
+  cv::Mat src = as_mat(mask), dst = as_mat(r);
+  cv::morphologyEx(src, dst, cv::MORPH_CLOSE,
+                   cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(2 * radius + 1, 2 * radius + 1)),
+                   cv::Point(-1, -1), 1, cv::BORDER_CONSTANT, cv::Scalar(0));
+  cv::bitwise_or(src, dst, dst);
+  return r;
+}
+
 Mask dilate_mask(const Mask& mask, int radius) {
   Mask r = mask;
   if (radius <= 0) return r;

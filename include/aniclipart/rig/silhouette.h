@@ -48,6 +48,11 @@ std::vector<OutlinePolygon> trace_outlines(const Mask& mask, double epsilon, dou
 /// mask pixels, so the traced rings do not touch themselves.
 Mask open_mask(const Mask& mask, int radius);
 
+/// Morphological closing with a disk of `radius` mask pixels: fills cracks and pin holes thinner than
+/// about 2·radius + 1 pixels (they would give the mesher slivers it cannot refine), never removes
+/// foreground.
+Mask close_mask(const Mask& mask, int radius);
+
 /// Grows the mask by a disk of `radius` mask pixels (OpenCV dilate, elliptic kernel).
 Mask dilate_mask(const Mask& mask, int radius);
 
