@@ -15,3 +15,10 @@ if(TARGET aniclipart::svg)
     LABELS slow)
   target_compile_definitions(rig_corpus_tests PRIVATE ANICLIPART_RIG_FULL_CORPUS)
 endif()
+if(TARGET aniclipart::svg AND TARGET aniclipart::imageio)
+  # The CLI command itself, driven through CLI11 without the rest of the CLI (which needs every module).
+  aniclipart_add_test(rig_cli_tests
+    SOURCES cli_rig_test.cpp ${PROJECT_SOURCE_DIR}/apps/cli/command_rig.cpp
+    DEPS aniclipart::rig aniclipart::svg aniclipart::imageio CLI11::CLI11 nlohmann_json::nlohmann_json)
+  target_include_directories(rig_cli_tests PRIVATE ${PROJECT_SOURCE_DIR}/apps/cli)
+endif()
