@@ -71,6 +71,7 @@ void run_render(const RenderArgs& a) {
 void add_render_command(CLI::App& app) {
   auto args = std::make_shared<RenderArgs>();
   CLI::App* cmd = app.add_subcommand("render", "render an SVG to PNG (sizes as rsvg-convert)");
+  cmd->set_help_flag("--help", "print this help");  // -h is --height, as in rsvg-convert
   cmd->add_option("input", args->input, "input SVG file")->required();
   cmd->add_option("-o,--output", args->output, "output PNG file")->required();
   cmd->add_option("-w,--width", args->width, "output width in pixels (rsvg-convert's rules)")->check(CLI::PositiveNumber);
@@ -80,7 +81,6 @@ void add_render_command(CLI::App& app) {
   cmd->add_option("--canvas", args->canvas, "render the normalized N×N scene instead")->check(CLI::Range(1, 16384));
   cmd->add_option("-b,--background", args->background, "background colour (CSS syntax); default transparent");
   cmd->add_option("--tolerance", args->tolerance, "curve flattening tolerance in output pixels")->check(CLI::Range(1e-4, 10.0));
-  cmd->set_help_flag("--help", "print this help");
   cmd->callback([args] { run_render(*args); });
 }
 

@@ -127,3 +127,17 @@ TEST(to_straight_rgba8, unpremultiplies_and_rounds) {
   EXPECT_EQ(b[0][0][3].item<uint8_t>(), 128);
   EXPECT_EQ(b[0][1][1].item<uint8_t>(), 255);
 }
+
+TEST(render_scene, hairline_strokes_get_their_exact_area) {
+  // A 0.05 px wide horizontal stroke covers 5% of each pixel it crosses. (librsvg's sampled
+  // scan converter misses such hairlines between its sample rows and draws almost nothing; the
+  // exact-area rasterizer keeps them, as the many-hairline "shading" of some clipart needs.)
+  svg::Path p;
+  p.contours.push_back(test::open_contour({{1, 2.5}, {7, 2.5}}));
+  p.stroke = solid(0, 0, 0);
+  p.stroke_style.width = 0.05;
+  auto s = scene_of(8, 4, {p});
+  at::Tensor img = raster::render_scene(s, raster::fit_options(s, 8, 4));
+  EXPECT_NEAR(px(img, 3, 2, 3), 0.05, 1e-6);
+  EXPECT_NEAR(px(img, 3, 1, 3), 0.0, 1e-9);
+}
