@@ -1,6 +1,6 @@
 # The thin CLI: argument parsing and exit codes only; every command calls the library.
 set(cli_sources main.cpp)
-foreach(f command_render.cpp command_inspect.cpp command_normalize.cpp command_dev.cpp command_rig.cpp)
+foreach(f command_render.cpp command_inspect.cpp command_normalize.cpp command_dev.cpp command_rig.cpp command_pose.cpp)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${f})
     list(APPEND cli_sources ${f})
   endif()
@@ -10,7 +10,7 @@ target_link_libraries(aniclipart PRIVATE aniclipart::core CLI11::CLI11 nlohmann_
 if(TARGET aniclipart_imageio)
   target_link_libraries(aniclipart PRIVATE aniclipart::imageio)
 endif()
-foreach(m svg raster models rig)
+foreach(m svg raster models rig motion deform)
   if(TARGET aniclipart_${m})
     target_link_libraries(aniclipart PRIVATE aniclipart::${m})
   endif()

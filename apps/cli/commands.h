@@ -12,6 +12,7 @@ void add_render_command(CLI::App& app);     // render: SVG → PNG
 void add_inspect_command(CLI::App& app);    // inspect: paths, points, paints, warnings
 void add_normalize_command(CLI::App& app);  // normalize: SVG → normalized SVG
 void add_dev_commands(CLI::App& app);       // dev: forward, tokenize, keys (model parity tools)
+void add_pose_command(CLI::App& app);       // pose: rig.json + keypoint targets → deformed meshes (ARAP/LBS)
 void add_rig_command(CLI::App& app);        // rig: SVG → rig.json (keypoints, bones, mesh, bindings)
 
 }  // namespace aniclipart::cli

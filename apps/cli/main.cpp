@@ -17,6 +17,7 @@ int main(int argc, char** argv) {
   aniclipart::cli::add_inspect_command(app);
   aniclipart::cli::add_normalize_command(app);
   aniclipart::cli::add_dev_commands(app);
+  aniclipart::cli::add_pose_command(app);
   aniclipart::cli::add_rig_command(app);
   aniclipart::core::install_interrupt_cleanup();
   try {
