@@ -337,6 +337,12 @@ Rig rig_scene(const svg::Scene& scene, const RigOptions& o, const KeypointInput*
     } catch (const Error& e) {
       throw input_error(source, where + e.what());
     }
+    double worst = 180;
+    for (int t = 0; t < static_cast<int>(layer.mesh.triangles.size()); ++t)
+      worst = std::min(worst, triangle_min_angle(layer.mesh, t));
+    if (worst < o.min_angle - 1e-6)
+      rig.warnings.push_back(where + str_cat("smallest mesh angle is ", worst, "°, below the requested ", o.min_angle,
+                                             "° (CGAL's refinement guarantees up to 20.7°)"));
     if (o.subdivide) contours = subdivide_at_mesh_edges(contours, layer.mesh);
     const std::vector<svg::Vec2> pts = contour_points(contours);
     const auto binds = bind_points(layer.mesh, pts, static_cast<int>(li));

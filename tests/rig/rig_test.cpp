@@ -179,5 +179,48 @@ TEST(RigScene, ControlPointsFarOutsideTheFillAreBound) {
   test::expect_valid_rig(s, r, RigOptions{});
 }
 
+TEST(RigScene, KeypointJustOutsideTheFillIsEnclosed) {
+  KeypointInput kp{human_joints(), human_bones()};
+  kp.keypoints[5] = {88, 154.5};  // wrist tip: the forearm capsule ends at y = 153
+  const svg::Scene s = human_scene();
+  const Rig r = rig_scene(s, RigOptions{}, &kp);
+  test::expect_valid_rig(s, r, RigOptions{});
+}
+
+TEST(RigScene, LayersMustPartitionThePaths) {
+  const svg::Scene s = human_scene();
+  std::vector<LayerSpec> layers{{"a", {0, 1, 2}, {}}, {"b", {2, 3}, {}}};
+  EXPECT_EQ(exit_code_of([&] { rig_scene(s, RigOptions{}, nullptr, layers, "l.json"); }), 2);
+  layers = {{"a", {0, 1, 2}, {}}};
+  EXPECT_EQ(exit_code_of([&] { rig_scene(s, RigOptions{}, nullptr, layers, "l.json"); }), 2);
+}
+
+TEST(RigScene, LayerWithOneHandleIsReported) {
+  // Given keypoints, a forearm layer holding only its wrist: the rig is made, with a warning.
+  const svg::Scene s = human_scene();
+  KeypointInput kp{human_joints(), human_bones()};
+  std::vector<LayerSpec> layers{{"body", {0, 1, 2, 4, 5, 6, 7, 8, 9}, {0, 1, 2, 3, 4, 6, 7, 8, 9, 10, 11, 12}},
+                                {"forearm", {3}, {5}}};
+  const Rig r = rig_scene(s, RigOptions{}, &kp, layers);
+  test::expect_valid_rig(s, r, RigOptions{});
+  EXPECT_FALSE(r.warnings.empty());
+}
+
+TEST(RigScene, MinimumAngleAboveCgalBoundTerminatesWithAWarning) {
+  const svg::Scene s = human_scene();
+  RigOptions o;
+  o.min_angle = 30;
+  const Rig r = rig_scene(s, o);
+  RigOptions relaxed = o;
+  relaxed.min_angle = 20;
+  test::expect_valid_rig(s, r, relaxed);
+  bool warned = false;
+  for (const auto& w : r.warnings) warned = warned || w.find("smallest mesh angle") != std::string::npos;
+  double worst = 180;
+  for (int t = 0; t < static_cast<int>(r.layers[0].mesh.triangles.size()); ++t)
+    worst = std::min(worst, triangle_min_angle(r.layers[0].mesh, t));
+  EXPECT_EQ(warned, worst < 30 - 1e-6);
+}
+
 }  // namespace
 }  // namespace aniclipart::rig
