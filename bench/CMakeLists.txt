@@ -3,6 +3,12 @@ foreach(b svg raster models rig deform guidance export animate)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${b}_bench.cpp AND TARGET aniclipart_${b})
     add_executable(bench_${b} ${b}_bench.cpp)
     target_link_libraries(bench_${b} PRIVATE aniclipart_${b} benchmark::benchmark)
+    # Benchmarks read real clipart: give them the parser and PNG I/O where those are built.
+    foreach(extra svg imageio)
+      if(TARGET aniclipart_${extra})
+        target_link_libraries(bench_${b} PRIVATE aniclipart_${extra})
+      endif()
+    endforeach()
     target_include_directories(bench_${b} PRIVATE ${PROJECT_SOURCE_DIR}/tests)
     target_compile_definitions(bench_${b} PRIVATE ANICLIPART_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                                   ANICLIPART_SHARED_DIR="${ANICLIPART_SHARED_DIR}")

@@ -218,7 +218,12 @@ void rasterize_backward_cpu(const RasterLayout& layout, const T* points, const T
       for (size_t l = 0; l < L; ++l)
         if (!geo[l].empty() && y >= geo[l].y0 && y < geo[l].y0 + geo[l].h) row_layers.push_back(static_cast<int>(l));
       if (row_layers.empty()) continue;
-      for (int x = 0; x < W; ++x) {
+      int x_begin = W, x_end = 0;  // the row's covered span
+      for (int l : row_layers) {
+        x_begin = std::min(x_begin, geo[l].x0);
+        x_end = std::max(x_end, geo[l].x0 + geo[l].w);
+      }
+      for (int x = x_begin; x < x_end; ++x) {
         // Replay the forward at this pixel, recording the tape.
         tape.clear();
         st.assign(1, Px<T>{T(bg.r * bg.a), T(bg.g * bg.a), T(bg.b * bg.a), T(bg.a)});

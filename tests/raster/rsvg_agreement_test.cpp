@@ -137,3 +137,32 @@ TEST(render_scene, agrees_with_librsvg_on_real_clipart) {
   EXPECT_GE(mads.size(), 250u) << "too few files compared";
   EXPECT_GE(static_cast<double>(within) / mads.size(), 0.90);
 }
+
+TEST(render_scene, agrees_with_diffvg_peer_renders_of_twemoji) {
+  // ../shared/peers/diffvg/twemoji_<cp>_8x8.png: DiffVG (box filter, 8×8 samples per pixel) at
+  // 256×256. DiffVG and librsvg differ by 0.2–0.5/255 on these (one file 3.0/255).
+  const std::vector<std::string> cps = {"1f40b", "1f40c", "1f40f", "1f410", "1f411", "1f414", "1f417",
+                                        "1f41b", "1f41e", "1f420", "1f421", "1f424", "1f428", "1f42d", "1f43b"};
+  size_t compared = 0;
+  std::vector<double> mads;
+  for (const auto& cp : cps) {
+    const std::string svg_file = test::npm_clipart_path("@twemoji/svg/" + cp + ".svg");
+    const std::string ref_file = test::shared_path("peers/diffvg/twemoji_" + cp + "_8x8.png");
+    if (!fs::exists(svg_file) || !fs::exists(ref_file)) continue;
+    const svg::Scene scene = svg::read_svg_file(svg_file);
+    const at::Tensor ours = raster::render_scene(scene, raster::fit_options(scene, 256, 256));
+    imageio::ImageRgba8 ours8{256, 256, {}};
+    const at::Tensor b = raster::to_straight_rgba8(ours);
+    ours8.pixels.assign(b.data_ptr<uint8_t>(), b.data_ptr<uint8_t>() + b.numel());
+    const double mad = test::mean_abs_diff_255(test::premultiplied(ours8), test::premultiplied(imageio::read_png(ref_file)));
+    std::printf("  twemoji %s: mean |ours - DiffVG 8x8| = %.3f/255\n", cp.c_str(), mad);
+    mads.push_back(mad);
+    ++compared;
+  }
+  if (compared == 0) GTEST_SKIP() << "twemoji or the DiffVG peer renders are not available";
+  std::sort(mads.begin(), mads.end());
+  std::printf("DiffVG agreement on %zu twemoji: median %.3f/255, max %.3f/255\n", compared, mads[mads.size() / 2],
+              mads.back());
+  EXPECT_LE(mads[mads.size() / 2], 1.0);
+  EXPECT_LE(mads.back(), 4.0);
+}

@@ -1,0 +1,150 @@
+// Rasterizer benchmarks: (1) parse + normalize + render at 256² per real clipart file, beside
+// rsvg-convert on the same files; (2) rasterize forward and forward+backward for 24 frames at 256²
+// on a character, the inputs of the peer figures in ../shared/peers/RESULTS.md (DiffVG CPU).
+#include <ATen/ATen.h>
+#include <ATen/Parallel.h>
+#include <benchmark/benchmark.h>
+#include <torch/csrc/autograd/autograd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdlib>
+#include <filesystem>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "aniclipart/core/error.h"
+#include "aniclipart/raster/rasterize.h"
+#include "aniclipart/raster/render.h"
+#include "aniclipart/svg/normalize.h"
+#include "aniclipart/svg/read_svg.h"
+#include "test_paths.h"
+
+namespace fs = std::filesystem;
+using namespace aniclipart;
+
+namespace {
+
+std::vector<std::string> openclipart_sample(size_t n) {
+  std::vector<std::string> all;
+  for (const char* cat : {"people", "animals"}) {
+    const std::string dir = test::openclipart_path(cat);
+    if (!fs::exists(dir)) continue;
+    for (const auto& e : fs::recursive_directory_iterator(dir))
+      if (e.path().extension() == ".svg") all.push_back(e.path().string());
+  }
+  std::sort(all.begin(), all.end());
+  std::vector<std::string> out;
+  for (size_t i = 0; i < n && !all.empty(); ++i) out.push_back(all[i * all.size() / n]);
+  return out;
+}
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v.empty() ? 0 : v[v.size() / 2];
+}
+
+// Per-file median seconds of parse + normalize + render at 256², and of `rsvg-convert -w 256 -h 256 -a`.
+void BM_openclipart_render_256(benchmark::State& state) {
+  const auto files = openclipart_sample(40);
+  if (files.empty()) {
+    state.SkipWithError("openclipart-svg is not installed");
+    return;
+  }
+  std::vector<double> ours, rsvg;
+  for (auto _ : state) {
+    ours.clear();
+    for (const auto& f : files) {
+      const auto t0 = std::chrono::steady_clock::now();
+      try {
+        svg::Scene s = svg::normalize(svg::read_svg_file(f), {});
+        benchmark::DoNotOptimize(raster::render_scene(s, raster::fit_options(s, 256, 256)));
+      } catch (const Error&) {
+        continue;
+      }
+      ours.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+    }
+  }
+  const std::string tmp = test::temp_dir() + "/aniclipart_bench_rsvg.png";
+  for (const auto& f : files) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const std::string cmd = "rsvg-convert -w 256 -h 256 -a '" + f + "' -o " + tmp + " 2>/dev/null";
+    if (std::system(cmd.c_str()) != 0) continue;
+    rsvg.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+  }
+  state.counters["files"] = static_cast<double>(ours.size());
+  state.counters["ours_median_ms"] = 1e3 * median(ours);
+  state.counters["rsvg_convert_median_ms"] = 1e3 * median(rsvg);
+  state.counters["ratio_rsvg_over_ours"] = median(rsvg) / std::max(1e-12, median(ours));
+}
+BENCHMARK(BM_openclipart_render_256)->Iterations(1)->Unit(benchmark::kMillisecond);
+
+// The example character, normalized to 256², as 24 frames (small per-frame offsets).
+struct Character {
+  svg::Scene scene;
+  raster::RasterLayout layout;
+  at::Tensor points, colors;
+};
+
+Character load_character(const std::string& file, int frames) {
+  Character c;
+  c.scene = svg::normalize(svg::read_svg_file(file), {});
+  const auto o = raster::fit_options(c.scene, 256, 256);
+  c.layout = raster::make_layout(c.scene, o);
+  const at::Tensor p = raster::scene_points(c.scene, o.view, at::kFloat);
+  at::manual_seed(0);
+  c.points = p.unsqueeze(0).repeat({frames, 1, 1}) + 0.5f * at::randn({frames, p.size(0), 2});
+  c.colors = raster::layer_colors(c.scene, c.layout, at::kFloat);
+  return c;
+}
+
+std::string character_file(int which) {
+  if (which == 0) return std::string(ANICLIPART_SOURCE_DIR) + "/examples/clipart/dancer.svg";
+  return test::npm_clipart_path("@twemoji/svg/1f40c.svg");
+}
+
+void BM_rasterize_forward_24(benchmark::State& state) {
+  Character c = load_character(character_file(static_cast<int>(state.range(0))), 24);
+  at::NoGradGuard no_grad;
+  for (auto _ : state) benchmark::DoNotOptimize(raster::rasterize(c.layout, c.points, c.colors));
+  state.counters["paths"] = static_cast<double>(c.scene.paths.size());
+  state.counters["points"] = static_cast<double>(c.points.size(1));
+  state.counters["threads"] = at::get_num_threads();
+}
+BENCHMARK(BM_rasterize_forward_24)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->MinTime(2.0);
+
+void BM_rasterize_forward_backward_24(benchmark::State& state) {
+  Character c = load_character(character_file(static_cast<int>(state.range(0))), 24);
+  at::Tensor pts = c.points.clone().set_requires_grad(true);
+  at::Tensor col = c.colors.clone().set_requires_grad(true);
+  for (auto _ : state) {
+    at::Tensor img = raster::rasterize(c.layout, pts, col);
+    auto g = torch::autograd::grad({img.sum()}, {pts, col});
+    benchmark::DoNotOptimize(g);
+  }
+  state.counters["paths"] = static_cast<double>(c.scene.paths.size());
+  state.counters["points"] = static_cast<double>(c.points.size(1));
+}
+BENCHMARK(BM_rasterize_forward_backward_24)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->MinTime(2.0);
+
+void BM_render_one_frame_256(benchmark::State& state) {
+  Character c = load_character(character_file(static_cast<int>(state.range(0))), 1);
+  for (auto _ : state)
+    benchmark::DoNotOptimize(raster::render_scene(c.scene, raster::fit_options(c.scene, 256, 256)));
+}
+BENCHMARK(BM_render_one_frame_256)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  // LibTorch defaults to one thread per physical core (1 on this 2-vCPU machine); use every CPU
+  // unless ANICLIPART_THREADS says otherwise, as the CLI does.
+  const char* t = std::getenv("ANICLIPART_THREADS");
+  at::set_num_threads(t ? std::max(1, std::atoi(t)) : static_cast<int>(std::thread::hardware_concurrency()));
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}
