@@ -2,3 +2,11 @@ find_package(ZLIB REQUIRED)
 set(deform_test_sources arap_test.cpp arap_reference_test.cpp lbs_test.cpp warp_test.cpp)
 aniclipart_add_test(deform_tests SOURCES ${deform_test_sources} DEPS aniclipart::deform ZLIB::ZLIB)
 target_include_directories(deform_tests PRIVATE ${PROJECT_SOURCE_DIR}/src/deform)
+if(TARGET aniclipart::rig AND TARGET aniclipart::svg AND TARGET aniclipart::raster AND TARGET aniclipart::imageio)
+  # The pose command (and the rig command that makes its input), driven through CLI11.
+  aniclipart_add_test(deform_cli_tests
+    SOURCES cli_pose_test.cpp ${PROJECT_SOURCE_DIR}/apps/cli/command_pose.cpp ${PROJECT_SOURCE_DIR}/apps/cli/command_rig.cpp
+    DEPS aniclipart::deform aniclipart::rig aniclipart::svg aniclipart::raster aniclipart::imageio CLI11::CLI11
+         nlohmann_json::nlohmann_json)
+  target_include_directories(deform_cli_tests PRIVATE ${PROJECT_SOURCE_DIR}/apps/cli)
+endif()
