@@ -15,3 +15,9 @@ function(aniclipart_add_fuzzer name lib)
 endfunction()
 
 aniclipart_add_fuzzer(safetensors_fuzz aniclipart_models)
+
+# The SVG importer: its own sources are instrumented too, so that coverage guides the fuzzer.
+if(TARGET aniclipart_svg AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/svg_parser_fuzz.cpp)
+  target_compile_options(aniclipart_svg PRIVATE -fsanitize=fuzzer-no-link,address,undefined)
+  aniclipart_add_fuzzer(svg_parser_fuzz aniclipart_svg)
+endif()

@@ -20,6 +20,7 @@ int hex_value(char ch) {
 float unit(double v) { return static_cast<float>(std::clamp(v, 0.0, 1.0)); }
 
 std::optional<Rgba> parse_hex(std::string_view h) {
+  if (h.size() != 3 && h.size() != 4 && h.size() != 6 && h.size() != 8) return std::nullopt;
   int d[8];
   for (size_t i = 0; i < h.size(); ++i)
     if ((d[i] = hex_value(h[i])) < 0) return std::nullopt;

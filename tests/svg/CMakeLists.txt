@@ -1,0 +1,21 @@
+# Tests of the svg module (fast), the corpus run (slow) and the CLI commands inspect / normalize.
+aniclipart_add_test(svg_tests
+  SOURCES
+    number_lexer_test.cpp
+    length_test.cpp
+    parse_color_test.cpp
+    parse_transform_test.cpp
+    arc_to_cubics_test.cpp
+    parse_path_data_test.cpp
+    css_stylesheet_test.cpp
+    style_test.cpp
+    geometry_test.cpp
+    shapes_test.cpp
+    gradients_test.cpp
+    document_size_test.cpp
+    read_svg_test.cpp
+  DEPS aniclipart::svg pugixml::pugixml)
+# The tests of internal pieces (number lexer, CSS engine, style) include src/svg headers.
+target_include_directories(svg_tests PRIVATE ${PROJECT_SOURCE_DIR}/src)
+
+aniclipart_add_test(svg_corpus_tests SOURCES corpus_test.cpp DEPS aniclipart::svg LABELS slow)

@@ -1,0 +1,297 @@
+// Document structure: groups, transforms, use/symbol, switch, display/visibility, opacity groups,
+// warnings, and bad input.
+#include "aniclipart/svg/read_svg.h"
+
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <string>
+
+#include "aniclipart/core/error.h"
+#include "aniclipart/svg/geometry.h"
+#include "test_paths.h"
+#include "test_util.h"
+
+using namespace aniclipart;
+using namespace aniclipart::svg;
+using svg::test::doc;
+using svg::test::error_of;
+using svg::test::read;
+
+namespace {
+Vec2 first_point(const Scene& s, size_t i = 0) { return s.paths.at(i).contours.at(0).points.at(0); }
+
+// The BadInput message for `text`, or a failure.
+std::string bad(const std::string& text, const ReadOptions& o = {}) {
+  try {
+    read_svg_string(text, "bad.svg", o);
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::BadInput) << e.what();
+    EXPECT_EQ(std::string(e.what()).rfind("bad.svg: ", 0), 0u) << e.what();
+    return e.what();
+  }
+  ADD_FAILURE() << "no error for: " << text.substr(0, 200);
+  return "";
+}
+}  // namespace
+
+TEST(read_svg_string, every_shape_element_and_paint_order) {
+  const Scene s = read(doc("<path id='p' d='M0 0h1v1z'/><rect width='1' height='1'/><circle r='1'/>"
+                           "<ellipse rx='1' ry='2'/><line x2='3'/><polyline points='0 0 1 1'/>"
+                           "<polygon points='0 0 1 1 0 1'/>"));
+  ASSERT_EQ(s.paths.size(), 7u);
+  const char* names[] = {"path", "rect", "circle", "ellipse", "line", "polyline", "polygon"};
+  for (size_t i = 0; i < 7; ++i) EXPECT_EQ(s.paths[i].element, names[i]);
+  EXPECT_EQ(s.paths[0].id, "p");
+  EXPECT_EQ(s.paths[1].id, "");
+  EXPECT_TRUE(s.warnings.empty());
+}
+
+TEST(read_svg_string, nested_group_transforms_compose) {
+  const Scene s = read(doc("<g transform='translate(10 20)'><g transform='scale(2)'>"
+                           "<rect x='1' y='1' width='1' height='1' transform='rotate(90)'/></g></g>"));
+  // rotate(90) maps (1,1) to (-1,1); scale(2) to (-2,2); translate to (8,22).
+  EXPECT_VEC_NEAR(first_point(s), 8, 22, 1e-12);
+}
+
+TEST(read_svg_string, view_box_with_units_scales_points) {
+  const Scene s = read(doc("<rect x='1' y='2' width='3' height='4'/>", "width='2in' height='1in' viewBox='0 0 20 10'"));
+  EXPECT_EQ(s.width, 192);
+  EXPECT_VEC_EQ(first_point(s), 9.6, 19.2);
+}
+
+TEST(read_svg_string, group_ancestry_ids) {
+  const Scene s = read(doc("<g id='body'><g><a id='link'><rect id='r' width='1' height='1'/></a></g></g>"));
+  EXPECT_EQ(s.paths.at(0).groups, (std::vector<std::string>{"body", "", "link"}));
+}
+
+TEST(read_svg_string, use_with_x_y_and_both_href_forms) {
+  const Scene s = read(doc("<defs><rect id='r' width='2' height='2'/></defs>"
+                           "<use id='u1' href='#r' x='10' y='5'/><use xlink:href='#r' transform='translate(1 1)' x='1'/>"));
+  ASSERT_EQ(s.paths.size(), 2u);
+  EXPECT_VEC_EQ(first_point(s, 0), 10, 5);
+  EXPECT_VEC_EQ(first_point(s, 1), 2, 1);
+  EXPECT_EQ(s.paths[0].groups, (std::vector<std::string>{"u1"}));
+  EXPECT_EQ(s.paths[0].id, "r");
+}
+
+TEST(read_svg_string, use_inherits_style_from_the_use_not_the_definition_site) {
+  const Scene s = read(doc("<g fill='red'><rect id='r' width='1' height='1'/></g>"
+                           "<use href='#r' fill='blue'/><use href='#r'/>"));
+  ASSERT_EQ(s.paths.size(), 3u);
+  EXPECT_EQ(s.paths[0].fill.color, (Rgba{1, 0, 0, 1}));
+  EXPECT_EQ(s.paths[1].fill.color, (Rgba{0, 0, 1, 1}));
+  EXPECT_EQ(s.paths[2].fill.color, (Rgba{0, 0, 0, 1}));
+}
+
+TEST(read_svg_string, symbol_with_view_box_and_use_size) {
+  const Scene s = read(doc("<symbol id='s' viewBox='0 0 10 10'><rect width='10' height='10'/></symbol>"
+                           "<use href='#s' x='5' y='5' width='20' height='40'/>"));
+  ASSERT_EQ(s.paths.size(), 1u);
+  const Box b = contours_bbox(s.paths[0].contours);
+  // 10x10 viewBox in 20x40, xMidYMid meet: scale 2, centred vertically (+10).
+  EXPECT_DOUBLE_EQ(b.x0, 5);
+  EXPECT_DOUBLE_EQ(b.y0, 15);
+  EXPECT_DOUBLE_EQ(b.x1, 25);
+  EXPECT_DOUBLE_EQ(b.y1, 35);
+  EXPECT_EQ(s.paths[0].groups, (std::vector<std::string>{"", "s"}));
+}
+
+TEST(read_svg_string, symbol_is_not_rendered_directly_nor_defs) {
+  const Scene s = read(doc("<symbol id='s'><rect width='1' height='1'/></symbol><defs><rect width='1' height='1'/></defs>"));
+  EXPECT_TRUE(s.paths.empty());
+}
+
+TEST(read_svg_string, nested_svg_viewport) {
+  const Scene s = read(doc("<svg x='10' y='10' width='20' height='20' viewBox='0 0 2 2'><rect width='1' height='1'/></svg>"));
+  const Box b = contours_bbox(s.paths.at(0).contours);
+  EXPECT_DOUBLE_EQ(b.x0, 10);
+  EXPECT_DOUBLE_EQ(b.x1, 20);
+}
+
+TEST(read_svg_string, switch_renders_the_first_passing_child) {
+  const Scene s = read(doc("<switch><g requiredExtensions='http://ns.adobe.com/AdobeIllustrator/10.0/'>"
+                           "<rect id='no' width='1' height='1'/></g><rect id='fr' systemLanguage='fr' width='1' height='1'/>"
+                           "<rect id='yes' systemLanguage='de, en-US' width='1' height='1'/><rect id='no2' width='1' height='1'/>"
+                           "</switch>"));
+  ASSERT_EQ(s.paths.size(), 1u);
+  EXPECT_EQ(s.paths[0].id, "yes");
+}
+
+TEST(read_svg_string, display_none_skips_subtrees_also_through_use) {
+  const Scene s = read(doc("<g display='none'><rect id='a' width='1' height='1'/></g>"
+                           "<rect id='b' style='display:none' width='1' height='1'/>"
+                           "<g id='c' style='display:none'><rect id='d' width='1' height='1'/></g>"
+                           "<use href='#d'/><use href='#b'/>"));
+  ASSERT_EQ(s.paths.size(), 1u);  // only the use of #d (display is not inherited through use)
+  EXPECT_EQ(s.paths[0].id, "d");
+}
+
+TEST(read_svg_string, visibility_hidden_keeps_geometry_paints_nothing_child_can_override) {
+  const Scene s = read(doc("<g visibility='hidden'><rect id='h' width='1' height='1' stroke='red'/>"
+                           "<rect id='v' visibility='visible' width='1' height='1'/></g>"
+                           "<rect id='c' visibility='collapse' width='1' height='1'/>"));
+  ASSERT_EQ(s.paths.size(), 3u);
+  EXPECT_EQ(s.paths[0].fill.kind, Paint::Kind::None);
+  EXPECT_EQ(s.paths[0].stroke.kind, Paint::Kind::None);
+  EXPECT_EQ(s.paths[1].fill.kind, Paint::Kind::Solid);
+  EXPECT_EQ(s.paths[2].fill.kind, Paint::Kind::None);
+}
+
+TEST(read_svg_string, opacity_groups_nest_and_element_opacity_is_the_paths) {
+  const Scene s = read(doc("<g id='a' opacity='0.5'><rect id='r1' width='1' height='1' opacity='0.25'/>"
+                           "<g id='b' opacity='0.8'><rect id='r2' width='1' height='1'/></g>"
+                           "<g id='plain'><rect id='r3' width='1' height='1'/></g></g>"
+                           "<g id='unused' opacity='0.1'/><rect id='r4' width='1' height='1'/>"));
+  ASSERT_EQ(s.opacity_groups.size(), 2u);  // groups without paths are not created
+  EXPECT_EQ(s.opacity_groups[0].id, "a");
+  EXPECT_EQ(s.opacity_groups[0].opacity, 0.5f);
+  EXPECT_EQ(s.opacity_groups[0].parent, -1);
+  EXPECT_EQ(s.opacity_groups[1].id, "b");
+  EXPECT_EQ(s.opacity_groups[1].parent, 0);
+  EXPECT_EQ(s.paths[0].opacity, 0.25f);
+  EXPECT_EQ(s.paths[0].opacity_group, 0);
+  EXPECT_EQ(s.paths[1].opacity_group, 1);
+  EXPECT_EQ(s.paths[2].opacity_group, 0);
+  EXPECT_EQ(s.paths[3].opacity_group, -1);
+}
+
+TEST(read_svg_string, use_opacity_makes_an_opacity_group) {
+  const Scene s = read(doc("<rect id='r' width='1' height='1'/><use id='u' href='#r' opacity='0.5'/>"));
+  ASSERT_EQ(s.paths.size(), 2u);
+  ASSERT_EQ(s.opacity_groups.size(), 1u);
+  EXPECT_EQ(s.opacity_groups[0].id, "u");
+  EXPECT_EQ(s.paths[1].opacity_group, 0);
+}
+
+TEST(read_svg_string, invisible_paths_are_kept) {
+  const Scene s = read(doc("<rect width='1' height='1' fill='none'/><rect width='1' height='1' fill-opacity='0'/>"));
+  EXPECT_EQ(s.paths.size(), 2u);
+}
+
+TEST(read_svg_string, one_warning_per_unsupported_kind_with_counts) {
+  const Scene s = read(doc("<text>a</text><text>b</text><image/><foreignObject/>"
+                           "<rect width='1' height='1' filter='url(#f)'/><rect width='1' height='1' clip-path='url(#c)'/>"
+                           "<rect width='1' height='1' mask='url(#m)'/><pattern id='p'/><rect width='1' height='1' fill='url(#p)'/>"
+                           "<path d='M0 0L1 1' marker-end='url(#m)'/><blink/><animate/>"));
+  const std::vector<std::string> expected = {
+      "<text> elements not rendered (2 occurrences)",
+      "<image> elements not rendered (1 occurrence)",
+      "<foreignObject> elements not rendered (1 occurrence)",
+      "filter effects (filter) not applied (1 occurrence)",
+      "clipping paths (clip-path) not applied (1 occurrence)",
+      "masks (mask) not applied (1 occurrence)",
+      "paint server <pattern> not supported (fallback colour or none used) (1 occurrence)",
+      "markers (marker-start/mid/end) not drawn (1 occurrence)",
+      "unknown element <blink> ignored (1 occurrence)",
+      "SMIL animation elements (<animate>) ignored: the static document is used (1 occurrence)"};
+  EXPECT_EQ(s.warnings, expected);
+  EXPECT_EQ(s.paths.size(), 5u);  // the shapes are still drawn, without the effects
+}
+
+TEST(read_svg_string, malformed_path_data_is_drawn_up_to_the_error_with_a_warning) {
+  const Scene s = read(doc("<path d='M0 0 L10 0 L10 10 L x'/>"));
+  ASSERT_EQ(s.paths.size(), 1u);
+  EXPECT_EQ(s.paths[0].contours[0].segment_count(), 2u);
+  ASSERT_EQ(s.warnings.size(), 1u);
+  EXPECT_NE(s.warnings[0].find("malformed path data"), std::string::npos);
+}
+
+TEST(read_svg_string, foreign_namespace_elements_and_svg_prefix) {
+  const Scene s = read("<svg:svg xmlns:svg='http://www.w3.org/2000/svg' xmlns:inkscape='x' width='10' height='10'>"
+                       "<inkscape:thing/><svg:g><svg:rect width='1' height='1'/></svg:g></svg:svg>");
+  EXPECT_EQ(s.paths.size(), 1u);
+  EXPECT_TRUE(s.warnings.empty());
+}
+
+TEST(read_svg_string, bad_input_not_xml_not_svg_empty) {
+  EXPECT_NE(bad("").find("not a well-formed XML document"), std::string::npos);
+  EXPECT_NE(bad("hello").find("not a well-formed XML document"), std::string::npos);
+  EXPECT_NE(bad("<svg><g></svg>").find("line 1"), std::string::npos);
+  EXPECT_NE(bad("<html/>").find("root element is <html>"), std::string::npos);
+  EXPECT_NE(bad("<svg xmlns='http://www.w3.org/2000/svg' width='0' height='10'/>").find("no size"), std::string::npos);
+  EXPECT_NE(bad("<svg xmlns='http://www.w3.org/2000/svg'/>").find("no size"), std::string::npos);
+}
+
+TEST(read_svg_string, bad_input_absurd_numbers) {
+  EXPECT_NE(bad(doc("<path d='M0 0 L1e400 1'/>")).find("number out of range in path data"), std::string::npos);
+  EXPECT_NE(bad(doc("<path d='M0 0 L1e300 1'/>")).find("coordinates out of range"), std::string::npos);
+  EXPECT_NE(bad(doc("<g transform='scale(1e300)'><path d='M1 1 L2 2'/></g>")).find("out of range"), std::string::npos);
+  EXPECT_NE(bad(doc("<rect width='1e999' height='1'/>")).find("number out of range in attribute width"),
+            std::string::npos);
+  EXPECT_NE(bad(doc("", "width='1e300' height='10'")).find("exceeds the limit"), std::string::npos);
+  EXPECT_NE(bad(doc("", "width='1e999' height='10'")).find("out of range"), std::string::npos);
+  EXPECT_NE(bad(doc("<path d='M0 0 l1e308 0 l1e308 0'/>")).find("out of range"), std::string::npos);
+  EXPECT_NE(bad(doc("<polygon points='0 0 1e999 1'/>")).find("out of range"), std::string::npos);
+}
+
+TEST(read_svg_string, nan_and_inf_words_are_invalid_values_not_numbers) {
+  const Scene s = read(doc("<rect width='NaN' height='1'/><rect width='2' height='inf'/><path d='M0 0 L NaN 1'/>"
+                           "<g transform='scale(nan)'><rect width='1' height='1'/></g>"));
+  ASSERT_EQ(s.paths.size(), 1u);  // only the rect in the ignored transform remains
+  EXPECT_EQ(s.warnings.size(), 4u);  // width, height, path data, transform
+}
+
+TEST(read_svg_string, deep_nesting_is_refused_without_recursion) {
+  std::string body;
+  for (int i = 0; i < 100000; ++i) body += "<g>";
+  body += "<rect width='1' height='1'/>";
+  for (int i = 0; i < 100000; ++i) body += "</g>";
+  EXPECT_NE(bad(doc(body)).find("nested deeper than 512 levels"), std::string::npos);
+  std::string ok;
+  for (int i = 0; i < 400; ++i) ok += "<g>";
+  ok += "<rect width='1' height='1'/>";
+  for (int i = 0; i < 400; ++i) ok += "</g>";
+  EXPECT_EQ(read(doc(ok)).paths.size(), 1u);
+}
+
+TEST(read_svg_string, use_cycles_are_errors) {
+  EXPECT_NE(bad(doc("<g id='a'><use href='#a'/></g>")).find("cycle"), std::string::npos);
+  EXPECT_NE(bad(doc("<use id='a' href='#b'/><use id='b' href='#a'/>")).find("cycle"), std::string::npos);
+  EXPECT_NE(bad(doc("<use id='a' href='#a'/>")).find("cycle"), std::string::npos);
+}
+
+TEST(read_svg_string, use_bombs_hit_the_element_limit) {
+  std::string body = "<rect id='l0' width='1' height='1'/>";
+  for (int i = 1; i <= 12; ++i) {
+    body += "<g id='l" + std::to_string(i) + "'>";
+    for (int k = 0; k < 10; ++k) body += "<use href='#l" + std::to_string(i - 1) + "'/>";
+    body += "</g>";
+  }
+  EXPECT_NE(bad(doc("<defs>" + body + "</defs><use href='#l12'/>")).find("more than 1000000 elements"),
+            std::string::npos);
+}
+
+TEST(read_svg_string, point_limit) {
+  ReadOptions o;
+  o.max_points = 100;
+  std::string d = "M0 0";
+  for (int i = 0; i < 50; ++i) d += " L1 1";
+  EXPECT_NE(bad(doc("<path d='" + d + "'/>"), o).find("more than 100"), std::string::npos);
+}
+
+TEST(read_svg_string, million_commands_read_completely) {
+  std::string d = "M0 0";
+  d.reserve(8000000);
+  for (int i = 0; i < 1000000; ++i) d += (i % 2) ? " L1 1" : " L0 2";
+  const Scene s = read(doc("<path d='" + d + "'/>"));
+  ASSERT_EQ(s.paths.size(), 1u);
+  EXPECT_EQ(s.paths[0].contours[0].segment_count(), 1000000u);
+}
+
+TEST(read_svg_file, missing_file_and_directory_name_the_file) {
+  const std::string missing = aniclipart::test::temp_dir() + "/aniclipart_no_such_file.svg";
+  const std::string msg = error_of([&] { read_svg_file(missing); });
+  EXPECT_EQ(msg.rfind(missing, 0), 0u) << msg;
+  try {
+    read_svg_file(missing);
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::BadInput);
+  }
+}
+
+TEST(read_svg_file, reads_the_test_data) {
+  const Scene s = read_svg_file(aniclipart::test::data_path("svg/shapes.svg"));
+  EXPECT_EQ(s.width, 64);
+  EXPECT_EQ(s.paths.size(), 4u);
+}
