@@ -179,9 +179,20 @@ KeypointInput detect_keypoints(const svg::Scene& scene, const std::vector<int>& 
     collapsed = collapse_short_edges(graph, rho, o.collapse_rounds);
     if (static_cast<int>(collapsed.nodes.size()) <= o.max_keypoints) break;
   }
-  // Collapsed nodes stay inside their region (collapse never joins two components).
+  // Collapse never joins two components, but a midpoint of a curved bone can fall outside the shape:
+  // such a node moves to the nearest skeleton vertex (skeleton vertices are inside).
   std::vector<int> node_region(collapsed.nodes.size(), -1);
-  for (size_t n = 0; n < collapsed.nodes.size(); ++n) node_region[n] = polygon_of(outlines, collapsed.nodes[n]);
+  for (size_t n = 0; n < collapsed.nodes.size(); ++n) {
+    svg::Vec2& p = collapsed.nodes[n];
+    node_region[n] = polygon_of(outlines, p);
+    if (node_region[n] >= 0) continue;
+    double best = std::numeric_limits<double>::infinity();
+    svg::Vec2 q = p;
+    for (const auto& v : graph.nodes)
+      if (svg::length(v - p) < best) best = svg::length(v - p), q = v;
+    p = q;
+    node_region[n] = polygon_of(outlines, p);
+  }
   const int budget = std::max(o.max_keypoints, 3);
   std::vector<int> remap(collapsed.nodes.size(), -1);
   for (size_t i : order) {

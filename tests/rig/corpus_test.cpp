@@ -10,6 +10,7 @@
 
 #include "aniclipart/core/error.h"
 #include "aniclipart/rig/rig.h"
+#include "aniclipart/rig/silhouette.h"
 #include "aniclipart/svg/normalize.h"
 #include "aniclipart/svg/read_svg.h"
 #include "rig/corpus.h"
@@ -46,6 +47,13 @@ CorpusStats run_corpus(const std::vector<std::string>& files, const char* label)
       const int k = static_cast<int>(r.keypoints.size());
       if (k < 3 || k > 60) why = "K = " + std::to_string(k) + " outside [3, 60]";
       if (why.empty()) test::rig_problems(scene, r, o, true, &why);
+      if (why.empty()) {
+        // Automatic keypoints lie on the shape (up to the skeleton outline's simplification).
+        const Mask sil = render_silhouette(scene, {}, SilhouetteOptions{});
+        for (size_t i = 0; i < r.keypoints.size() && why.empty(); ++i)
+          if (distance_to_foreground(sil, r.keypoints[i]) > o.skeleton_epsilon + 0.5)
+            why = "keypoint " + std::to_string(i) + " lies off the shape";
+      }
       if (why.empty()) {
         ++st.ok;
         st.ks.push_back(k);
