@@ -1,6 +1,11 @@
 find_package(ZLIB REQUIRED)
 set(deform_test_sources arap_test.cpp arap_reference_test.cpp lbs_test.cpp warp_test.cpp)
-aniclipart_add_test(deform_tests SOURCES ${deform_test_sources} DEPS aniclipart::deform ZLIB::ZLIB)
+set(deform_test_deps aniclipart::deform ZLIB::ZLIB)
+if(TARGET aniclipart::motion)
+  list(APPEND deform_test_sources pipeline_test.cpp)  # trajectories → ARAP → warp
+  list(APPEND deform_test_deps aniclipart::motion)
+endif()
+aniclipart_add_test(deform_tests SOURCES ${deform_test_sources} DEPS ${deform_test_deps})
 target_include_directories(deform_tests PRIVATE ${PROJECT_SOURCE_DIR}/src/deform)
 if(TARGET aniclipart::rig AND TARGET aniclipart::svg AND TARGET aniclipart::raster AND TARGET aniclipart::imageio)
   # The pose command (and the rig command that makes its input), driven through CLI11.
