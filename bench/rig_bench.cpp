@@ -1,10 +1,12 @@
 // Rigging time per clipart (automatic keypoints, default options, 256² canvas): the openclipart
-// people/animals and twemoji samples of the corpus test. Reports median and p95 per file.
+// people/animals and twemoji samples of the corpus test. Reports median and p95 per file, wall
+// clock and process CPU time (all threads: the silhouette render uses LibTorch's pool).
 //   build-rig/bench/bench_rig [--benchmark_filter=...]
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
 #include <chrono>
+#include <ctime>
 
 #include "aniclipart/core/error.h"
 #include "aniclipart/rig/rig.h"
@@ -32,22 +34,33 @@ void rig_set(benchmark::State& state, const std::vector<svg::Scene>& scenes) {
     state.SkipWithError("clipart folder not installed");
     return;
   }
-  std::vector<double> ms;
+  std::vector<double> ms, cpu;
   int failed = 0;
+  auto cpu_ms = [] {
+    timespec t{};
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+    return t.tv_sec * 1e3 + t.tv_nsec * 1e-6;
+  };
   for (auto _ : state) {
     ms.clear();
+    cpu.clear();
     failed = 0;
     for (const auto& s : scenes) {
       const auto t0 = std::chrono::steady_clock::now();
+      const double c0 = cpu_ms();
       try {
         benchmark::DoNotOptimize(rig::rig_scene(s, rig::RigOptions{}));
       } catch (const Error&) {
         ++failed;
       }
       ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+      cpu.push_back(cpu_ms() - c0);
     }
   }
   std::sort(ms.begin(), ms.end());
+  std::sort(cpu.begin(), cpu.end());
+  state.counters["cpu_median_ms"] = cpu[cpu.size() / 2];
+  state.counters["cpu_p95_ms"] = cpu[std::min(cpu.size() - 1, cpu.size() * 95 / 100)];
   state.counters["files"] = static_cast<double>(ms.size());
   state.counters["failed"] = failed;
   state.counters["median_ms"] = ms[ms.size() / 2];

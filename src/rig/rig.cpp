@@ -148,7 +148,10 @@ std::vector<svg::Vec2> contour_points(const std::vector<svg::Contour>& contours)
 KeypointInput detect_keypoints(const svg::Scene& scene, const std::vector<int>& paths, const RigOptions& o) {
   SilhouetteOptions so;
   so.scale = o.raster_scale;
-  const Mask mask = render_silhouette(scene, paths, so);
+  return keypoints_from_mask(render_silhouette(scene, paths, so), o);
+}
+
+KeypointInput keypoints_from_mask(const Mask& mask, const RigOptions& o) {
   KeypointInput kp;
   if (mask_empty(mask)) return kp;
   std::vector<OutlinePolygon> outlines =
@@ -268,7 +271,7 @@ Rig rig_scene(const svg::Scene& scene, const RigOptions& o, const KeypointInput*
     layer.paths = spec.paths;
     // This layer's handles.
     if (!given) {
-      KeypointInput kp = detect_keypoints(scene, spec.paths, o);
+      KeypointInput kp = keypoints_from_mask(mask, o);
       if (kp.keypoints.empty()) throw input_error(source, where + "no keypoint could be placed in the silhouette");
       const int base = static_cast<int>(rig.keypoints.size());
       for (const auto& p : kp.keypoints) {

@@ -70,6 +70,10 @@ Rig rig_scene(const svg::Scene& scene, const RigOptions& options, const Keypoint
 /// (too small or degenerate) get three points on their long axis.
 KeypointInput detect_keypoints(const svg::Scene& scene, const std::vector<int>& paths, const RigOptions& options);
 
+struct Mask;
+/// The same from an already rendered silhouette mask (rig/silhouette.h).
+KeypointInput keypoints_from_mask(const Mask& mask, const RigOptions& options);
+
 /// All points of the given contours, flattened in order (#P by 2).
 std::vector<svg::Vec2> contour_points(const std::vector<svg::Contour>& contours);
 
