@@ -228,6 +228,15 @@ Rig rig_scene(const svg::Scene& scene, const RigOptions& o, const KeypointInput*
                    o.raster_scale);
   if (scene.paths.empty()) throw input_error(source, "the clipart has no paths to rig");
   if (!(scene.width > 0 && scene.height > 0)) throw input_error(source, "the clipart has no canvas size");
+  // Points far outside the canvas (a wrong viewBox, stray control points) would make the mesh huge.
+  const double reach = 4 * std::max(scene.width, scene.height);
+  for (const auto& path : scene.paths)
+    for (const auto& c : path.contours)
+      for (const auto& p : c.points)
+        if (!std::isfinite(p.x) || !std::isfinite(p.y) || p.x < -reach || p.y < -reach ||
+            p.x > scene.width + reach || p.y > scene.height + reach)
+          throw input_error(source, str_cat("path point (", p.x, ", ", p.y, ") lies more than 4 canvas sizes outside the ",
+                                            scene.width, "×", scene.height, " canvas; check the clipart's viewBox"));
   std::vector<LayerSpec> specs = layer_specs;
   if (specs.empty()) specs.push_back({"all", all_paths(scene), {}});
   check_layers(specs, static_cast<int>(scene.paths.size()),

@@ -167,6 +167,16 @@ TEST(RigScene, SelfTouchingOutlineIsRepaired) {
   const svg::Scene s = test::scene_of(256, 256, {bow});
   const Rig r = rig_scene(s, RigOptions{});
   test::expect_valid_rig(s, r, RigOptions{});
+  svg::Path eight = test::filled(test::polygon_contour({{60, 60}, {196, 196}, {196, 60}, {60, 196}}), test::solid(0, 0, 0));
+  const svg::Scene s8 = test::scene_of(256, 256, {eight});
+  const Rig r8 = rig_scene(s8, RigOptions{});
+  test::expect_valid_rig(s8, r8, RigOptions{});
+}
+
+TEST(RigScene, PointsFarOutsideTheCanvasAreBadInput) {
+  svg::Contour c = test::polygon_contour({{60, 60}, {196, 60}, {196, 196}});
+  c.points[1] = {5000, -3000};
+  EXPECT_EQ(exit_code_of([&] { rig_scene(test::scene_of(256, 256, {test::filled(c, test::solid(0, 0, 0))}), RigOptions{}); }), 2);
 }
 
 TEST(RigScene, ControlPointsFarOutsideTheFillAreBound) {
