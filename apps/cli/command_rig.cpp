@@ -23,7 +23,7 @@ namespace aniclipart::cli {
 namespace {
 
 struct RigArgs {
-  std::string input, output, keypoints, pose, skeleton, layers, overlay, export_keypoints, export_skeleton;
+  std::string input, output, keypoints, pose, skeleton, layers, overlay, export_keypoints, export_skeleton, export_layers;
   double rho = 0.75, min_angle = 20, max_area = 30, canvas = 256, overlay_scale = 2;
   bool subdivide = false;
 };
@@ -71,6 +71,11 @@ void run_rig(const RigArgs& a) {
   if (!a.export_keypoints.empty())
     core::write_file_atomic(a.export_keypoints, rig::keypoint_svg_string(r.keypoints, r.width, r.height));
   if (!a.export_skeleton.empty()) core::write_file_atomic(a.export_skeleton, rig::skeleton_string(r.bones));
+  if (!a.export_layers.empty()) {
+    std::vector<rig::LayerSpec> out;
+    for (const auto& l : r.layers) out.push_back({l.name, l.paths, l.keypoint_indices});
+    core::write_file_atomic(a.export_layers, rig::layer_json_string(out));
+  }
   size_t verts = 0, tris = 0;
   for (const auto& l : r.layers) verts += l.mesh.vertices.size(), tris += l.mesh.triangles.size();
   std::fprintf(stderr, "rig: %zu keypoints, %zu bones, %zu layer(s), %zu vertices, %zu triangles, %zu points bound\n",
@@ -100,6 +105,7 @@ void add_rig_command(CLI::App& app) {
       ->check(CLI::Range(0.25, 8.0));
   cmd->add_option("--export-keypoints", args->export_keypoints, "also write the keypoints as *_keypoint.svg (canvas px)");
   cmd->add_option("--export-skeleton", args->export_skeleton, "also write the bones as *_skeleton.txt");
+  cmd->add_option("--export-layers", args->export_layers, "also write the layers as *_layer.json (1-based indices)");
   cmd->callback([args] { run_rig(*args); });
 }
 

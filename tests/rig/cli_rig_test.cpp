@@ -58,7 +58,8 @@ TEST(RigCommand, OfficialKeypointsSkeletonOverlayAndExports) {
 
 TEST(RigCommand, AutomaticLayeredAndPose) {
   EXPECT_EQ(run_rig({data("dog.svg"), "-o", tmp("dog.json"), "--rho", "0.5", "--max-area", "20"}), 0);
-  EXPECT_EQ(run_rig({data("man_groups.svg"), "-o", tmp("g.json"), "--layers", "auto"}), 0);
+  EXPECT_EQ(run_rig({data("man_groups.svg"), "-o", tmp("g.json"), "--layers", "auto", "--export-layers", tmp("g_layer.json")}), 0);
+  EXPECT_EQ(nlohmann::json::parse(aniclipart::core::read_file(tmp("g_layer.json"))).size(), 3u);
   EXPECT_EQ(nlohmann::json::parse(aniclipart::core::read_file(tmp("g.json")))["layers"].size(), 3u);
   EXPECT_EQ(run_rig({data("man.svg"), "-o", tmp("l.json"), "--keypoints", data("man_keypoint.svg"), "--skeleton",
                      data("man_skeleton.txt"), "--layers", data("man_layer.json"), "--subdivide"}),
