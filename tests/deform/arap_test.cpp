@@ -11,6 +11,7 @@
 
 #include "aniclipart/core/error.h"
 #include "aniclipart/deform/arap.h"
+#include "aniclipart/deform/arap_layers.h"
 #include "arap_solve_internal.h"
 #include "mesh_fixtures.h"
 #include "reference_data.h"
@@ -235,6 +236,33 @@ TEST(ArapSolveImpl, KernelAndTensorOpPathsAgree) {
   (va * w).sum().backward();
   (vb * w).sum().backward();
   EXPECT_LT((qa.grad() - qb.grad()).abs().max().item<double>(), 1e-9);
+}
+
+}  // namespace
+}  // namespace aniclipart::deform
+
+namespace aniclipart::deform {
+namespace {
+
+// Two layers sharing keypoint 1 (a joint): each layer equals its own single solve, and the shared
+// keypoint's gradient is the sum of both layers'.
+TEST(ArapSolveLayers, EachLayerIsItsOwnSolveAndSharedKeypointsAddGradients) {
+  const test::TestMesh a = test::grid_mesh(3, 3, 10.0, {0, 15});
+  const test::TestMesh b = test::grid_mesh(4, 2, 8.0, {0, 7, 14});
+  const LayeredARAP rig = arap_precompute_layers({a.vertices, b.vertices}, {a.faces, b.faces}, {a.handles, b.handles},
+                                                 {at::tensor({0, 1}, at::kLong), at::tensor({1, 2, 3}, at::kLong)});
+  at::Tensor q = at::stack({a.vertices[0], a.vertices[15], b.vertices[7], b.vertices[14]}).unsqueeze(0) + 2.5;
+  q = at::cat({q, q + 1.0}).set_requires_grad(true);
+  const std::vector<at::Tensor> out = arap_solve_layers(rig, q);
+  ASSERT_EQ(out.size(), 2u);
+  EXPECT_TRUE(at::allclose(out[0], arap_solve(rig.layers[0], q.detach().index_select(1, at::tensor({0, 1}, at::kLong)))));
+  EXPECT_TRUE(at::allclose(out[1], arap_solve(rig.layers[1], q.detach().index_select(1, at::tensor({1, 2, 3}, at::kLong)))));
+  (out[0].select(-1, 0).sum() + out[1].select(-1, 0).sum()).backward();
+  // Translation invariance per layer: Σ_handles d Σx / d q_x = V_l; keypoint 1 is in both layers.
+  const double total = q.grad().select(-1, 0)[0].sum().item<double>();
+  EXPECT_NEAR(total, static_cast<double>(a.vertices.size(0) + b.vertices.size(0)), 1e-6);
+  EXPECT_THROW(arap_precompute_layers({a.vertices}, {a.faces}, {a.handles}, {at::tensor({0}, at::kLong)}), Error);
+  EXPECT_THROW(arap_solve_layers(rig, at::zeros({1, 3, 2}, at::kDouble)), Error);
 }
 
 }  // namespace
