@@ -5,6 +5,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <random>
 
 #include "aniclipart/core/error.h"
 #include "rig/rig_checks.h"
@@ -171,6 +172,39 @@ TEST(RigScene, SelfTouchingOutlineIsRepaired) {
   const svg::Scene s8 = test::scene_of(256, 256, {eight});
   const Rig r8 = rig_scene(s8, RigOptions{});
   test::expect_valid_rig(s8, r8, RigOptions{});
+}
+
+TEST(RigScene, RandomSelfIntersectingShapesNeverCrash) {
+  // Random star polygons (self-intersecting, with spikes and slivers) and random curves: each gives a
+  // valid rig or a clear Error, never a crash or a hang.
+  std::mt19937 rng(12345);
+  std::uniform_real_distribution<double> u(20, 236), w(0, 1);
+  int valid = 0;
+  for (int trial = 0; trial < 24; ++trial) {
+    std::vector<svg::Path> paths;
+    const int np = 1 + trial % 3;
+    for (int p = 0; p < np; ++p) {
+      std::vector<svg::Vec2> pts;
+      const int n = 3 + static_cast<int>(w(rng) * 12);
+      for (int i = 0; i < n; ++i) pts.push_back({u(rng), u(rng)});
+      svg::Contour c = test::polygon_contour(pts);
+      for (size_t k = 1; k < c.points.size(); k += 3)
+        if (w(rng) < 0.5) c.points[k] = {u(rng), u(rng)};  // bend some segments
+      svg::Path path = test::filled(c, test::solid(0, 0, 0));
+      if (w(rng) < 0.3) path.fill_rule = svg::FillRule::EvenOdd;
+      paths.push_back(path);
+    }
+    const svg::Scene s = test::scene_of(256, 256, paths);
+    try {
+      const Rig r = rig_scene(s, RigOptions{});
+      test::expect_valid_rig(s, r, RigOptions{});
+      ++valid;
+    } catch (const Error& e) {
+      EXPECT_FALSE(std::string(e.what()).empty());
+      std::printf("  trial %d: %s\n", trial, e.what());
+    }
+  }
+  EXPECT_GE(valid, 20);
 }
 
 TEST(RigScene, PointsFarOutsideTheCanvasAreBadInput) {
