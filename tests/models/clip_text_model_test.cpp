@@ -55,6 +55,21 @@ TEST(CLIPTextModel, forward_with_fp16_weights_stays_close) {
   EXPECT_GT(e, 1e-6);  // ... and it really used the rounded weights
 }
 
+TEST(CLIPTextModel, forward_on_cuda_in_half_precision) {
+  if (!at::hasCUDA()) GTEST_SKIP() << "no CUDA device";
+  SafetensorsFile f = SafetensorsFile::open(test::shared_path("fixtures/parity/text_encoder.safetensors"));
+  for (auto dt : {at::kHalf, at::kBFloat16}) {
+    ModelOptions o;
+    o.device = at::Device(at::kCUDA);
+    o.dtype = dt;
+    CLIPTextModel m = load_clip_text_model(test::shared_path(kTiny), o);
+    at::NoGradGuard g;
+    const CLIPTextOutput out = m->forward(f.tensor("input_ids"));
+    EXPECT_EQ(out.last_hidden_state.scalar_type(), dt);
+    EXPECT_LT(test::rel_l2(out.last_hidden_state, f.tensor("last_hidden_state")), dt == at::kHalf ? 5e-3 : 3e-2);
+  }
+}
+
 TEST(CLIPTextModel, attention_mask_leaves_unpadded_positions_unchanged) {
   CLIPTextModel m = load_clip_text_model(test::shared_path(kTiny));
   SafetensorsFile f = SafetensorsFile::open(test::shared_path("fixtures/parity/text_encoder.safetensors"));

@@ -73,7 +73,7 @@ TORCH_MODULE(Conv2d);
 /// Scaled dot-product attention over heads already split off:
 /// q [B, H, Lq, D], k and v [B, H, Lk, D], optional additive `bias` broadcastable to [B, H, Lq, Lk]
 /// (−inf / lowest for masked positions) → [B, H, Lq, D]. Softmax is computed in float32 for half types.
-/// Uses baddbmm/softmax/bmm on LibTorch 1.x and at::scaled_dot_product_attention on LibTorch ≥ 2.
+/// Uses baddbmm/softmax/bmm on LibTorch < 2.1 and at::scaled_dot_product_attention (fused kernels) on ≥ 2.1.
 at::Tensor attention(const at::Tensor& q, const at::Tensor& k, const at::Tensor& v, const at::Tensor& bias, double scale);
 
 /// Fills every floating parameter of `module` with N(0, std) (benchmarks and tests; not a real init).
