@@ -1,0 +1,20 @@
+# Standalone build of the CUDA benchmark: the aniclipart tree in TORCH_ONLY mode (LibTorch alone; no
+# Debian packages, no tests or Google Benchmark) plus t2v_cuda_bench. Used by bench_t2v.sh:
+#   cmake -S bench/cuda -B build-cuda -DANICLIPART_TORCH_ONLY=ON \
+#         -DCMAKE_PREFIX_PATH=$(python3 -c 'import torch;print(torch.utils.cmake_prefix_path)')
+cmake_minimum_required(VERSION 3.22)
+project(aniclipart_t2v_cuda_bench LANGUAGES C CXX)
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+
+find_package(Torch REQUIRED)
+set(ANICLIPART_TORCH_ONLY ON CACHE BOOL "LibTorch-only build" FORCE)
+set(ANICLIPART_BUILD_TESTS OFF CACHE BOOL "" FORCE)
+set(ANICLIPART_BUILD_BENCH OFF CACHE BOOL "" FORCE)
+add_subdirectory(${CMAKE_CURRENT_SOURCE_DIR}/../.. aniclipart)
+
+add_executable(t2v_cuda_bench t2v_cuda_bench.cpp)
+target_link_libraries(t2v_cuda_bench PRIVATE aniclipart::models)
+if(TORCH_CUDA_LIBRARIES)
+  target_compile_definitions(t2v_cuda_bench PRIVATE T2V_BENCH_CUDA=1)
+endif()

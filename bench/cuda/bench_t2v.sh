@@ -1,0 +1,70 @@
+#!/usr/bin/env bash
+# Builds and runs the T2V CUDA benchmark on a machine that has only PyTorch (pip) installed.
+#   bench/cuda/bench_t2v.sh [--prepare-only] [--build-only] [extra t2v_cuda_bench options]
+# Run from anywhere inside the checkout. Steps:
+#   1. prepare: nlohmann-json is header-only; when no system copy exists on the GPU machine the build uses
+#      bench/cuda/third_party/nlohmann (copied here from /usr/include/nlohmann on the dev machine, so it
+#      travels with the working tree). Run `bench_t2v.sh --prepare-only` on the dev machine first.
+#   2. configure + build bench/cuda (the tree in ANICLIPART_TORCH_ONLY mode + t2v_cuda_bench) against
+#      torch.utils.cmake_prefix_path (or $TORCH_PREFIX, e.g. a CPU LibTorch for a smoke build).
+#   3. run fp16 and bf16 at the real architecture (CFG batch 2, 24 frames, 32x32 latent = 256 px).
+set -euo pipefail
+here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
+root="$(cd "$here/../.." && pwd)"
+build="${BUILD_DIR:-$root/build-cuda}"
+third="$here/third_party"
+
+prepare_only=0; build_only=0; run_args=()
+for a in "$@"; do
+  case "$a" in
+    --prepare-only) prepare_only=1 ;;
+    --build-only) build_only=1 ;;
+    *) run_args+=("$a") ;;
+  esac
+done
+
+# 1. nlohmann-json headers that travel with the tree.
+if [[ ! -f "$third/nlohmann/json.hpp" ]]; then
+  if [[ -f /usr/include/nlohmann/json.hpp ]]; then
+    mkdir -p "$third"
+    cp -r /usr/include/nlohmann "$third/"
+    echo "bench_t2v: copied /usr/include/nlohmann -> $third/nlohmann"
+  else
+    echo "bench_t2v: no nlohmann/json.hpp in $third or /usr/include; run '$0 --prepare-only' on a machine that has it" >&2
+    exit 2
+  fi
+fi
+# The real configs (tiny JSON files) also travel with the tree, in case shared/ is not beside the checkout.
+cfg_rel="fixtures/manifests/real_configs/text-to-video-ms-1.7b"
+for c in unet vae; do
+  if [[ ! -f "$third/configs/$c/config.json" && -f "$root/../shared/$cfg_rel/$c/config.json" ]]; then
+    mkdir -p "$third/configs/$c"
+    cp "$root/../shared/$cfg_rel/$c/config.json" "$third/configs/$c/config.json"
+  fi
+done
+[[ $prepare_only -eq 1 ]] && exit 0
+
+# 2. Configure and build with LibTorch only.
+prefix="${TORCH_PREFIX:-}"
+if [[ -z "$prefix" ]]; then
+  prefix="$(python3 -c 'import torch;print(torch.utils.cmake_prefix_path)')"
+fi
+gen=()
+command -v ninja > /dev/null && gen=(-G Ninja)
+cmake -S "$here" -B "$build" "${gen[@]}" -DCMAKE_BUILD_TYPE=Release \
+  -DANICLIPART_TORCH_ONLY=ON -DCMAKE_PREFIX_PATH="$prefix" \
+  -DANICLIPART_NLOHMANN_INCLUDE="$third" -DCMAKE_DISABLE_FIND_PACKAGE_nlohmann_json=ON \
+  ${TORCH_CUDA_ARCH_LIST:+-DTORCH_CUDA_ARCH_LIST="$TORCH_CUDA_ARCH_LIST"}
+cmake --build "$build" -j"${JOBS:-$(nproc)}" --target t2v_cuda_bench
+[[ $build_only -eq 1 ]] && exit 0
+
+# 3. Run at the real architecture (configs from shared/ beside or inside the checkout, else the copies).
+config_of() {
+  for d in "$root/../shared/$cfg_rel" "$root/shared/$cfg_rel" "$third/configs"; do
+    [[ -f "$d/$1/config.json" ]] && { echo "$d/$1/config.json"; return; }
+  done
+  echo "bench_t2v: no $1/config.json found (run --prepare-only on the dev machine)" >&2
+  exit 2
+}
+unet_cfg="$(config_of unet)"; vae_cfg="$(config_of vae)"
+"$build/t2v_cuda_bench" --unet-config "$unet_cfg" --vae-config "$vae_cfg" ${run_args[@]+"${run_args[@]}"}
