@@ -10,3 +10,12 @@ aniclipart_add_test(models_tests
     ddim_test.cpp
     text_to_video_test.cpp
   DEPS aniclipart::models)
+# The dev CLI end to end (needs the aniclipart executable).
+if(TARGET aniclipart)
+  aniclipart_add_test(models_cli_tests
+    SOURCES
+      dev_cli_test.cpp
+    DEPS aniclipart::models)
+  add_dependencies(models_cli_tests aniclipart)
+  target_compile_definitions(models_cli_tests PRIVATE ANICLIPART_CLI="$<TARGET_FILE:aniclipart>")
+endif()
