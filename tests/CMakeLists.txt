@@ -2,9 +2,12 @@
 # (full-size networks, whole corpora), cuda (skips without a GPU).
 add_library(aniclipart_test_support INTERFACE)
 target_include_directories(aniclipart_test_support INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
-foreach(m core svg raster models rig motion deform guidance export animate eval cli)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${m}/CMakeLists.txt AND TARGET aniclipart_${m} OR
-     (m STREQUAL "cli" AND TARGET aniclipart_cli AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${m}/CMakeLists.txt))
+foreach(m core imageio svg raster models rig motion deform guidance export animate eval)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${m}/CMakeLists.txt AND TARGET aniclipart_${m})
     add_subdirectory(${m})
   endif()
 endforeach()
+# Tests of the command-line tool itself (exit codes, outputs).
+if(TARGET aniclipart AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/cli/CMakeLists.txt)
+  add_subdirectory(cli)
+endif()

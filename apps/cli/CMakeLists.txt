@@ -6,7 +6,7 @@ foreach(f command_render.cpp command_inspect.cpp command_normalize.cpp command_d
   endif()
 endforeach()
 add_executable(aniclipart ${cli_sources})
-target_link_libraries(aniclipart PRIVATE aniclipart::core CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_link_libraries(aniclipart PRIVATE aniclipart::core aniclipart_torch CLI11::CLI11 nlohmann_json::nlohmann_json)
 if(TARGET aniclipart_imageio)
   target_link_libraries(aniclipart PRIVATE aniclipart::imageio)
 endif()

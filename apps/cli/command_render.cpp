@@ -37,7 +37,7 @@ void run_render(const RenderArgs& a) {
   if (a.canvas > 0) {
     if (a.width || a.height || a.zoom != 1) throw usage_error("--canvas cannot be combined with --width/--height/--zoom");
     svg::NormalizeOptions n;
-    n.canvas = a.canvas;
+    n.canvas_size = a.canvas;
     scene = svg::normalize(scene, n);
     opt = raster::fit_options(scene, a.canvas, a.canvas);
   } else {

@@ -1,15 +1,30 @@
 // aniclipart — the command-line tool. Exit codes: 0 success, 1 usage error, 2 bad input,
 // 3 internal error.
+#include <ATen/Parallel.h>
 #include <CLI/CLI.hpp>
 
+#include <algorithm>
 #include <cstdio>
+#include <cstdlib>
 #include <exception>
+#include <thread>
 
 #include "aniclipart/core/atomic_file.h"
 #include "aniclipart/core/error.h"
 #include "commands.h"
 
+namespace {
+// LibTorch defaults to one thread per physical core (1 on a 2-vCPU machine); use every CPU unless
+// ANICLIPART_THREADS says otherwise.
+void configure_threads() {
+  const char* t = std::getenv("ANICLIPART_THREADS");
+  const int n = t ? std::atoi(t) : static_cast<int>(std::thread::hardware_concurrency());
+  at::set_num_threads(std::max(1, n));
+}
+}  // namespace
+
 int main(int argc, char** argv) {
+  configure_threads();
   CLI::App app{"aniclipart: text-guided animation of static clipart (SVG, PNG)", "aniclipart"};
   app.require_subcommand(1);
   app.set_version_flag("--version", "aniclipart 0.1.0");
