@@ -10,6 +10,15 @@ aniclipart_add_test(models_tests
     ddim_test.cpp
     text_to_video_test.cpp
   DEPS aniclipart::models)
+# The tests read JSON fixtures: nlohmann-json is header-only (package, or the include dir src/models found).
+if(NOT TARGET nlohmann_json::nlohmann_json)
+  find_package(nlohmann_json 3 QUIET)
+endif()
+if(TARGET nlohmann_json::nlohmann_json)
+  target_link_libraries(models_tests PRIVATE nlohmann_json::nlohmann_json)
+elseif(ANICLIPART_NLOHMANN_INCLUDE)
+  target_include_directories(models_tests PRIVATE ${ANICLIPART_NLOHMANN_INCLUDE})
+endif()
 # The dev CLI end to end (needs the aniclipart executable).
 if(TARGET aniclipart)
   aniclipart_add_test(models_cli_tests
