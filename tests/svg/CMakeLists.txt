@@ -14,8 +14,19 @@ aniclipart_add_test(svg_tests
     gradients_test.cpp
     document_size_test.cpp
     read_svg_test.cpp
+    normalize_test.cpp
+    write_svg_test.cpp
+    scene_compare_test.cpp
+    sample_corpus_test.cpp
   DEPS aniclipart::svg pugixml::pugixml)
 # The tests of internal pieces (number lexer, CSS engine, style) include src/svg headers.
 target_include_directories(svg_tests PRIVATE ${PROJECT_SOURCE_DIR}/src)
 
 aniclipart_add_test(svg_corpus_tests SOURCES corpus_test.cpp DEPS aniclipart::svg LABELS slow)
+
+# The CLI test runs the built binary; it exists only when the CLI target is part of the build.
+if(TARGET aniclipart)
+  aniclipart_add_test(svg_cli_tests SOURCES cli_test.cpp DEPS aniclipart::svg)
+  target_compile_definitions(svg_cli_tests PRIVATE ANICLIPART_CLI="$<TARGET_FILE:aniclipart>")
+  add_dependencies(svg_cli_tests aniclipart)
+endif()

@@ -1,0 +1,143 @@
+#include "aniclipart/svg/write_svg.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "aniclipart/core/error.h"
+#include "aniclipart/svg/normalize.h"
+#include "aniclipart/svg/read_svg.h"
+#include "aniclipart/svg/scene_compare.h"
+#include "corpus_common.h"
+#include "test_paths.h"
+#include "test_util.h"
+
+using namespace aniclipart;
+using namespace aniclipart::svg;
+
+namespace {
+
+void expect_round_trip(const Scene& s, const std::string& what) {
+  const std::string text = write_svg(s);
+  Scene back;
+  try {
+    back = read_svg_string(text, what);
+  } catch (const std::exception& e) {
+    ADD_FAILURE() << what << ": the written SVG does not read back: " << e.what();
+    return;
+  }
+  Scene expected = s;
+  expected.warnings.clear();  // warnings are not part of the document
+  std::string diff;
+  EXPECT_TRUE(scenes_equal(back, expected, &diff)) << what << ": " << diff;
+}
+
+Scene hand_written() {
+  Scene s;
+  s.width = 123.5;
+  s.height = 77.25;
+  Path a;
+  a.id = "a&<\"b";
+  a.element = "circle";
+  a.groups = {"outer", "", "inner"};
+  Contour c;
+  c.points = {{0.1, 1.0 / 3.0}, {1e-7, -2.5}, {M_PI, 1e5}, {-0.0, 3}};
+  c.closed = true;
+  a.contours = {c, Contour{{{5, 5}}, true}};
+  a.fill.kind = Paint::Kind::Solid;
+  a.fill.color = Rgba{0.3f, 0.6f, 1.0f / 3.0f, 0.7f};
+  a.fill.opacity = 0.4f;
+  a.fill_rule = FillRule::EvenOdd;
+  a.stroke.kind = Paint::Kind::Gradient;
+  Gradient& g = a.stroke.gradient;
+  g.type = Gradient::Type::Radial;
+  g.id = "grad";
+  g.center = {1.5, 2.5};
+  g.focal = {1.25, 2};
+  g.radius = 7.125;
+  g.focal_radius = 0.5;
+  g.to_canvas = Affine{1.1, 0.2, -0.3, 0.9, 12.75, -4};
+  g.spread = Spread::Repeat;
+  g.stops = {{0, Rgba{1, 0, 0, 1}}, {0.25, Rgba{0.1f, 0.2f, 0.3f, 0.4f}}, {1, Rgba{0, 0, 1, 0}}};
+  a.stroke.opacity = 0.9f;
+  a.stroke_style.width = 2.75;
+  a.stroke_style.cap = LineCap::Square;
+  a.stroke_style.join = LineJoin::Bevel;
+  a.stroke_style.miter_limit = 10.5;
+  a.stroke_style.dashes = {1, 2.5, 3, 0.5};
+  a.stroke_style.dash_offset = 1.25;
+  a.opacity = 0.6f;
+  a.opacity_group = 1;
+  s.paths.push_back(a);
+
+  Path b;
+  b.element = "path";
+  b.groups = {"outer"};
+  b.contours = {Contour{{{1, 1}, {2, 2}, {3, 3}, {4, 4}, {5, 5}, {6, 6}, {7, 7}}, false}};
+  b.fill.kind = Paint::Kind::Gradient;
+  b.fill.gradient.type = Gradient::Type::Linear;
+  b.fill.gradient.id = "grad";  // same id as above, different gradient
+  b.fill.gradient.p0 = {0, 0};
+  b.fill.gradient.p1 = {10, 5};
+  b.fill.gradient.stops = {{0.5, Rgba{0, 1, 0, 1}}};
+  b.opacity_group = 0;
+  s.paths.push_back(b);
+
+  Path c2 = b;
+  c2.groups = {};
+  c2.opacity_group = -1;
+  c2.fill.kind = Paint::Kind::None;
+  c2.fill.gradient = Gradient{};
+  c2.fill.opacity = 0.5f;
+  s.paths.push_back(c2);
+
+  s.opacity_groups = {OpacityGroup{"outer", 0.5f, -1}, OpacityGroup{"inner", 0.75f, 0}};
+  return s;
+}
+
+}  // namespace
+
+TEST(write_svg, hand_written_scene_round_trips_exactly) { expect_round_trip(hand_written(), "hand-written"); }
+
+TEST(write_svg, numbers_use_shortest_round_trip_form) {
+  const std::string t = write_svg(hand_written());
+  EXPECT_NE(t.find("0.3333333333333333"), std::string::npos);
+  EXPECT_NE(t.find("3.141592653589793"), std::string::npos);
+  EXPECT_NE(t.find("width=\"123.5\""), std::string::npos);
+  EXPECT_NE(t.find("aniclipart:element=\"circle\""), std::string::npos);
+  EXPECT_NE(t.find("id=\"a&amp;&lt;&quot;b\""), std::string::npos);
+}
+
+TEST(write_svg, empty_scene) {
+  Scene s;
+  s.width = 10;
+  s.height = 20;
+  const std::string t = write_svg(s);
+  EXPECT_NE(t.find("viewBox=\"0 0 10 20\""), std::string::npos);
+  // An empty drawing with a size reads back.
+  expect_round_trip(s, "empty");
+}
+
+TEST(write_svg, test_data_and_normalized_scenes_round_trip) {
+  const Scene s = read_svg_file(aniclipart::test::data_path("svg/shapes.svg"));
+  expect_round_trip(s, "shapes.svg");
+  expect_round_trip(normalize(s), "shapes.svg normalized");
+}
+
+TEST(write_svg, fifty_openclipart_files_round_trip) {
+  const auto all = svg::test::svg_files_under(aniclipart::test::openclipart_path(""));
+  if (all.empty()) GTEST_SKIP() << "openclipart-svg is not installed";
+  const auto files = svg::test::every_nth(all, all.size() / 50);
+  size_t n = 0;
+  for (const std::string& f : files) {
+    Scene s;
+    try {
+      s = read_svg_file(f);
+    } catch (const Error&) {
+      continue;
+    }
+    ++n;
+    expect_round_trip(s, f);
+  }
+  EXPECT_GE(n, 45u);
+}
