@@ -136,3 +136,20 @@ TEST(UNet3DConditionModel, frames_are_equivariant_when_temporal_layers_are_zeroe
   const at::Tensor y_perm = unet->forward(x.index_select(2, perm), t, ctx);
   EXPECT_TRUE(at::allclose(y, y_perm, 1e-5, 1e-5));
 }
+
+TEST(UNet3DConditionModel, bfloat16_parameters_run_and_stay_close_to_float32) {
+  // The dtype plumbing of the CUDA fp16/bf16 path (timestep sinusoid in float32 then cast, attention
+  // softmax in float32), exercised on the CPU with bfloat16.
+  m::ModelOptions bf16;
+  bf16.dtype = at::kBFloat16;
+  m::UNet3DConditionModel unet = m::load_unet3d(shared_path(kTinyUnet), bf16);
+  EXPECT_EQ(unet->conv_in->weight.scalar_type(), at::kBFloat16);
+  const auto data = m::safetensors_load_all(shared_path("fixtures/parity/unet_a.safetensors"));
+  at::NoGradGuard no_grad;
+  const at::Tensor out = unet->forward(data.at("sample").to(at::kBFloat16), data.at("timestep"),
+                                       data.at("encoder_hidden_states").to(at::kBFloat16));
+  EXPECT_EQ(out.scalar_type(), at::kBFloat16);
+  const double rel = aniclipart::test::rel_l2(out, data.at("expected"));
+  std::cout << "[precision] unet_a in bfloat16 on CPU: rel-L2 " << rel << "\n";
+  EXPECT_LT(rel, 5e-2);
+}

@@ -146,3 +146,19 @@ TEST(LatentDistribution, sample_is_reparameterised_and_seeded) {
   EXPECT_TRUE(at::allclose(d.mean.grad(), at::ones({1, 4, 2, 2})));
   EXPECT_TRUE(d.logvar.grad().defined());
 }
+
+TEST(AutoencoderKL, bfloat16_parameters_run_and_stay_close_to_float32) {
+  m::ModelOptions bf16;
+  bf16.dtype = at::kBFloat16;
+  m::AutoencoderKL vae = m::load_autoencoder_kl(shared_path(kTinyVae), bf16);
+  const auto data = m::safetensors_load_all(shared_path("fixtures/parity/vae_a.safetensors"));
+  at::NoGradGuard no_grad;
+  const at::Tensor mean = vae->encode(data.at("image").to(at::kBFloat16)).mean;
+  const at::Tensor decoded = vae->decode(data.at("decode_input").to(at::kBFloat16));
+  EXPECT_EQ(decoded.scalar_type(), at::kBFloat16);
+  const double rel_mean = aniclipart::test::rel_l2(mean, data.at("latent_mean"));
+  const double rel_dec = aniclipart::test::rel_l2(decoded, data.at("decoded"));
+  std::cout << "[precision] vae_a in bfloat16 on CPU: mean rel-L2 " << rel_mean << ", decoded rel-L2 " << rel_dec << "\n";
+  EXPECT_LT(rel_mean, 5e-2);
+  EXPECT_LT(rel_dec, 5e-2);
+}
