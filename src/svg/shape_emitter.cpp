@@ -57,6 +57,33 @@ void SceneBuilder::render_shape(const pugi::xml_node& el, const std::string& nam
   emit(el, name, std::move(contours), f);
 }
 
+namespace {
+// The objectBoundingBox box as librsvg 2.54 computes it: the tight box of the geometry in device
+// space mapped back to user space as an axis-aligned box. This equals the tight user-space box when
+// the CTM has no rotation or skew, and is larger otherwise (checked against rsvg-convert).
+Box rsvg_bbox(const std::vector<Contour>& user, const Affine& ctm) {
+  if (ctm.b == 0 && ctm.c == 0) return contours_bbox(user);
+  if (ctm.det() == 0) return Box{};
+  Box device;
+  for (const Contour& c : user) {
+    if (c.points.empty()) continue;
+    device.add(ctm.apply(c.points[0]));
+    for (size_t i = 0; i < c.segment_count(); ++i) {
+      Cubic q = contour_segment(c, i);
+      for (Vec2& p : q) p = ctm.apply(p);
+      device.add(cubic_bbox(q));
+    }
+  }
+  if (device.empty()) return device;
+  const Affine inv = ctm.inverse();
+  Box b;
+  for (Vec2 corner : {Vec2{device.x0, device.y0}, Vec2{device.x1, device.y0}, Vec2{device.x0, device.y1},
+                      Vec2{device.x1, device.y1}})
+    b.add(inv.apply(corner));
+  return b;
+}
+}  // namespace
+
 Paint SceneBuilder::resolve_paint(const PaintSpec& spec, double opacity, const std::vector<Contour>& user,
                                   const Frame& f) {
   Paint p;
@@ -81,7 +108,7 @@ Paint SceneBuilder::resolve_paint(const PaintSpec& spec, double opacity, const s
     Gradient g;
     Rgba solid;
     const GradientOutcome o =
-        resolve_gradient(it->second, contours_bbox(user), f.ctm, f.vp_w, f.vp_h, ids_, sheet_, warnings_, g, solid);
+        resolve_gradient(it->second, rsvg_bbox(user, f.ctm), f.ctm, f.vp_w, f.vp_h, ids_, sheet_, warnings_, g, solid);
     if (o == GradientOutcome::Gradient) {
       p.kind = Paint::Kind::Gradient;
       p.gradient = std::move(g);

@@ -110,3 +110,24 @@ TEST(resolve_gradient, href_cycles_terminate) {
   EXPECT_EQ(s.paths.at(0).fill.kind, Paint::Kind::None);
   EXPECT_FALSE(s.warnings.empty());
 }
+
+TEST(resolve_gradient, bounding_box_under_rotation_is_librsvgs_device_box_mapped_back) {
+  // librsvg 2.54 takes the device-space box of the geometry back to user space as an axis-aligned
+  // box: for this skewed unit square, x -0.1731..1.1731, y -0.4103..1.4103 (rsvg-convert renders
+  // the objectBoundingBox and the equivalent userSpaceOnUse gradient identically only this way).
+  const Scene s = read(doc("<radialGradient id='r'><stop offset='0'/></radialGradient>"
+                           "<rect width='1' height='1' fill='url(#r)' transform='matrix(80 20 -15 45 35 30)'/>",
+                           "width='200' height='200'"));
+  const Affine& t = fill_gradient(s).to_canvas;
+  const Affine user = Affine{80, 20, -15, 45, 35, 30}.inverse() * t;  // the bbox matrix
+  EXPECT_NEAR(user.a, 1.1730769230769231 + 0.17307692307692307, 1e-9);
+  EXPECT_NEAR(user.d, 1.4102564102564101 + 0.41025641025641024, 1e-9);
+  EXPECT_NEAR(user.e, -0.17307692307692307, 1e-9);
+  EXPECT_NEAR(user.f, -0.41025641025641024, 1e-9);
+  EXPECT_NEAR(user.b, 0, 1e-9);
+  EXPECT_NEAR(user.c, 0, 1e-9);
+  // Without rotation or skew the box is the tight user-space box.
+  const Scene u = read(doc("<radialGradient id='r'><stop offset='0'/></radialGradient>"
+                           "<rect x='2' width='3' height='1' fill='url(#r)' transform='scale(2 3)'/>"));
+  EXPECT_EQ(fill_gradient(u).to_canvas, (Affine{6, 0, 0, 3, 4, 0}));
+}
