@@ -23,6 +23,11 @@ add_library(aniclipart_torch_pch STATIC ${PROJECT_SOURCE_DIR}/cmake/pch_stub.cpp
 target_link_libraries(aniclipart_torch_pch PUBLIC aniclipart_torch)
 if(ANICLIPART_USE_PCH)
   target_precompile_headers(aniclipart_torch_pch PRIVATE <ATen/ATen.h> <torch/csrc/autograd/custom_function.h> <vector> <string>)
+  # ccache caches compilations that use a GCC precompiled header only with -fpch-preprocess (and
+  # CCACHE_SLOPPINESS=pch_defines,time_macros, set by scripts/build.sh).
+  if(CCACHE_PROGRAM AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    target_compile_options(aniclipart_torch_pch PUBLIC -fpch-preprocess)
+  endif()
 endif()
 
 if(NOT ANICLIPART_TORCH_ONLY)
