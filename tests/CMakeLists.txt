@@ -8,6 +8,6 @@ foreach(m core imageio svg raster models rig motion deform guidance export anima
   endif()
 endforeach()
 # Tests of the command-line tool itself (exit codes, outputs).
-if(TARGET aniclipart AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/cli/CMakeLists.txt)
+if(TARGET aniclipart AND TARGET aniclipart_imageio AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/cli/CMakeLists.txt)
   add_subdirectory(cli)
 endif()
