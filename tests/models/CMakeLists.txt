@@ -28,3 +28,10 @@ if(TARGET aniclipart)
   add_dependencies(models_cli_tests aniclipart)
   target_compile_definitions(models_cli_tests PRIVATE ANICLIPART_CLI="$<TARGET_FILE:aniclipart>")
 endif()
+
+# Full-size networks with random weights (minutes, GBs of memory): ctest -L slow.
+aniclipart_add_test(models_slow_tests
+  SOURCES
+    full_size_text_encoder_test.cpp
+  DEPS aniclipart::models
+  LABELS slow)
