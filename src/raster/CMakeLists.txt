@@ -3,7 +3,7 @@ aniclipart_add_module(raster
     flatten.cpp
     stroke_outline.cpp
     paint_kernel.cpp
-    render_cpu.cpp
+    render.cpp
     layer_geometry.cpp
     rasterize_cpu.cpp
     rasterize.cpp

@@ -105,15 +105,19 @@ ANICLIPART_HD inline T coverage_from_winding(T wbar, bool evenodd) {
   return a < T(1) ? a : T(1);
 }
 
-/// Turns the accumulated rows into coverage in place: prefix sum, then the fill rule. After this,
-/// acc[r * (w + 1) + c] is the coverage of pixel (x0 + c, y0 + r), in [0, 1].
+/// Prefix sum of one accumulated row in place: afterwards row[c] is W̄ of pixel (x0 + c, y0 + r).
+template <typename T>
+ANICLIPART_HD inline void winding_prefix_sum(T* row, int w) {
+  T s = T(0);
+  for (int c = 0; c < w; ++c) row[c] = (s += row[c]);
+}
+
+/// Turns one accumulated row into coverage in place: prefix sum, then the fill rule; afterwards
+/// row[c] is the coverage of pixel (x0 + c, y0 + r), in [0, 1].
 template <typename T>
 ANICLIPART_HD inline void resolve_row(T* row, int w, bool evenodd) {
-  T s = T(0);
-  for (int c = 0; c < w; ++c) {
-    s += row[c];
-    row[c] = coverage_from_winding(s, evenodd);
-  }
+  winding_prefix_sum(row, w);
+  for (int c = 0; c < w; ++c) row[c] = coverage_from_winding(row[c], evenodd);
 }
 
 }  // namespace aniclipart::raster

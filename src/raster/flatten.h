@@ -17,7 +17,4 @@ struct Polyline {
 /// N = clamp(ceil(sqrt(0.75·D/ε)), 1, 256), D = max(|P0−2P1+P2|, |P1−2P2+P3|).
 int cubic_piece_count(svg::Vec2 p0, svg::Vec2 p1, svg::Vec2 p2, svg::Vec2 p3, double tolerance);
 
-/// Flattens one contour after mapping its points by `view`. Points at t = k/N of each segment.
-Polyline flatten_contour(const svg::Contour& contour, const svg::Affine& view, double tolerance);
-
 }  // namespace aniclipart::raster

@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 
-#include "coverage_kernel.h"
 #include "flatten.h"
 
 namespace aniclipart::raster {
@@ -13,9 +12,8 @@ using svg::Vec2;
 
 bool finite(double x, double y) { return std::isfinite(x) && std::isfinite(y); }
 
-// Flattens one contour of the frame's points into FlatVertex records. Fills keep every vertex
-// (a zero-length edge adds no cover, and dropping a vertex would hand its gradient to a neighbour);
-// stroke centrelines drop consecutive duplicates (a zero-length segment has no direction).
+}  // namespace
+
 template <typename T>
 std::vector<FlatVertex> flatten_span(const ContourSpan& span, const T* pts, double tolerance, int fixed_pieces,
                                     bool closed, bool dedupe) {
@@ -44,8 +42,6 @@ std::vector<FlatVertex> flatten_span(const ContourSpan& span, const T* pts, doub
     out.pop_back();
   return out;
 }
-
-}  // namespace
 
 template <typename T>
 LayerGeometry<T> build_layer_geometry(const RasterLayout& layout, const LayerSpec& layer, const T* points,
@@ -134,14 +130,12 @@ LayerGeometry<T> build_layer_geometry(const RasterLayout& layout, const LayerSpe
       accumulate_edge<T>(grid, T(a.x), T(a.y), T(b.x), T(b.y));
     }
   }
-  for (int r = 0; r < g.h; ++r) {  // prefix sums: W̄ per pixel
-    T* row = g.wbar.data() + static_cast<size_t>(r) * (g.w + 1);
-    T s = T(0);
-    for (int c = 0; c < g.w; ++c) row[c] = (s += row[c]);
-  }
+  for (int r = 0; r < g.h; ++r) winding_prefix_sum(g.wbar.data() + static_cast<size_t>(r) * (g.w + 1), g.w);
   return g;
 }
 
+template std::vector<FlatVertex> flatten_span<float>(const ContourSpan&, const float*, double, int, bool, bool);
+template std::vector<FlatVertex> flatten_span<double>(const ContourSpan&, const double*, double, int, bool, bool);
 template LayerGeometry<float> build_layer_geometry<float>(const RasterLayout&, const LayerSpec&, const float*, bool);
 template LayerGeometry<double> build_layer_geometry<double>(const RasterLayout&, const LayerSpec&, const double*, bool);
 

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "aniclipart/raster/rasterize.h"
+#include "coverage_kernel.h"
 #include "stroke_outline.h"
 
 namespace aniclipart::raster {
@@ -39,28 +40,30 @@ struct LayerGeometry {
   bool empty() const { return wbar.empty(); }
 };
 
+/// Flattens the subpath `span` of the frame's points [N, 2] (output pixels) into FlatVertex
+/// records: N pieces per cubic (`fixed_pieces`, or adaptive to `tolerance`). `dedupe` drops
+/// consecutive duplicates and, when `closed`, a last vertex equal to the first (stroke centrelines:
+/// a zero-length segment has no direction); fills keep every vertex (a zero-length edge adds no
+/// cover, and dropping a vertex would hand its gradient to a neighbour). Non-finite points are skipped.
+template <typename T>
+std::vector<FlatVertex> flatten_span(const ContourSpan& span, const T* points, double tolerance, int fixed_pieces,
+                                     bool closed, bool dedupe);
+
 /// Builds the layer's polygons from the frame's points [N, 2] (output pixels) and accumulates its
 /// coverage grid. With `with_derivatives`, stroke outlines also carry their vertex derivatives.
 template <typename T>
 LayerGeometry<T> build_layer_geometry(const RasterLayout& layout, const LayerSpec& layer, const T* points,
                                       bool with_derivatives);
 
-/// Coverage α from the integrated winding number, and dα/dW̄, for the layer's fill rule.
+/// Coverage α = coverage_from_winding(W̄) and its slope dα/dW̄, for the layer's fill rule.
 template <typename T>
 inline void coverage_and_slope(T wbar, bool evenodd, T& alpha, T& slope) {
+  alpha = coverage_from_winding(wbar, evenodd);
   const T sgn = wbar < T(0) ? T(-1) : T(1);
-  const T a = wbar * sgn;
-  if (evenodd) {
-    const T m = std::fmod(a, T(2));
-    alpha = m > T(1) ? T(2) - m : m;
-    slope = (m > T(1) ? T(-1) : T(1)) * sgn;
-  } else if (a < T(1)) {
-    alpha = a;
-    slope = sgn;
-  } else {
-    alpha = T(1);
-    slope = T(0);
-  }
+  if (evenodd)
+    slope = (std::fmod(wbar * sgn, T(2)) > T(1) ? T(-1) : T(1)) * sgn;
+  else
+    slope = wbar * sgn < T(1) ? sgn : T(0);
 }
 
 }  // namespace aniclipart::raster

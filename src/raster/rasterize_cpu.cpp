@@ -118,8 +118,7 @@ void rasterize_forward_cpu(const RasterLayout& layout, const T* points, const T*
         T* row = bufs.back().data();
         const T* wrow = g.wbar.data() + static_cast<size_t>(y - g.y0) * (g.w + 1);
         for (int i = 0; i < g.w; ++i) {
-          T alpha, slope;
-          coverage_and_slope(wrow[i], evenodd, alpha, slope);
+          const T alpha = coverage_from_winding(wrow[i], evenodd);
           if (!(alpha > T(0))) continue;
           const int x = g.x0 + i;
           const Px<T> k = layer_color(layout.layers[l], samplers[l], colors + 4 * l, x, y);
@@ -244,10 +243,10 @@ void rasterize_backward_cpu(const RasterLayout& layout, const T* points, const T
           const LayerGeometry<T>& g = geo[l];
           if (x < g.x0 || x >= g.x0 + g.w) continue;
           const bool evenodd = !layout.layers[l].stroke && layout.layers[l].fill_rule == svg::FillRule::EvenOdd;
+          const T wbar = wbar_at(g, x, y);
+          if (wbar == T(0)) continue;  // no cover, and no slope: the layer does not touch this pixel
           T alpha, slope;
-          coverage_and_slope(wbar_at(g, x, y), evenodd, alpha, slope);
-          if (!(alpha > T(0)) && slope == T(0)) continue;
-          if (wbar_at(g, x, y) == T(0)) continue;
+          coverage_and_slope(wbar, evenodd, alpha, slope);
           const auto& want = chains[l];
           size_t common = 0;
           while (common < chain.size() && common < want.size() && chain[common] == want[common]) ++common;
