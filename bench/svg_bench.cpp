@@ -1,9 +1,10 @@
 // SVG import and normalization on a deterministic sample of real clipart (every 80th openclipart
-// file, sorted): reports the median time per file as a counter, plus the total per sample pass.
+// file, sorted): reports the median CPU time per file as a counter, plus the time per sample pass.
 #include <benchmark/benchmark.h>
 
+#include <time.h>
+
 #include <algorithm>
-#include <chrono>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -48,6 +49,13 @@ const Sample& sample() {
   return s;
 }
 
+// CPU time of this thread in microseconds: per-file figures stay meaningful on a loaded machine.
+double thread_cpu_us() {
+  timespec ts;
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return ts.tv_sec * 1e6 + ts.tv_nsec / 1e3;
+}
+
 double median(std::vector<double> v) {
   if (v.empty()) return 0;
   std::sort(v.begin(), v.end());
@@ -65,15 +73,15 @@ void per_file(benchmark::State& state, F&& work) {
   size_t passes = 0;
   for (auto _ : state) {
     for (size_t i = 0; i < s.texts.size(); ++i) {
-      const auto t0 = std::chrono::steady_clock::now();
+      const double t0 = thread_cpu_us();
       work(i);
-      times[i] += std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
+      times[i] += thread_cpu_us() - t0;
     }
     ++passes;
   }
   for (double& t : times) t /= static_cast<double>(passes);
   state.counters["files"] = static_cast<double>(s.texts.size());
-  state.counters["median_us_per_file"] = median(times);
+  state.counters["median_cpu_us_per_file"] = median(times);
 }
 
 void BM_read_svg(benchmark::State& state) {

@@ -258,7 +258,7 @@ TEST(read_svg_string, use_bombs_hit_the_element_limit) {
     for (int k = 0; k < 10; ++k) body += "<use href='#l" + std::to_string(i - 1) + "'/>";
     body += "</g>";
   }
-  EXPECT_NE(bad(doc("<defs>" + body + "</defs><use href='#l12'/>")).find("more than 1000000 elements"),
+  EXPECT_NE(bad(doc("<defs>" + body + "</defs><use href='#l12'/>")).find("more than 250000 elements"),
             std::string::npos);
 }
 

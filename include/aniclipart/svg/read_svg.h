@@ -12,7 +12,7 @@ namespace aniclipart::svg {
 /// Limits that keep hostile or broken input from exhausting the stack, memory or time.
 struct ReadOptions {
   int max_depth = 512;                 ///< element nesting, counting <use> expansion levels
-  size_t max_elements = 1000000;       ///< elements visited, counting each <use> instance again
+  size_t max_elements = 250000;        ///< elements visited, counting each <use> instance again
   size_t max_points = 20000000;        ///< Bézier points in the whole scene
   double max_coordinate = 1e9;         ///< largest |canvas coordinate| accepted, pixels
   double max_document_size = 1e6;      ///< largest natural width or height accepted, pixels
