@@ -30,3 +30,6 @@ if(TARGET aniclipart)
   target_compile_definitions(svg_cli_tests PRIVATE ANICLIPART_CLI="$<TARGET_FILE:aniclipart>")
   add_dependencies(svg_cli_tests aniclipart)
 endif()
+
+# Rendering agreement with librsvg through rsvg-convert (slow; skips without rsvg-convert).
+aniclipart_add_test(svg_rsvg_tests SOURCES rsvg_agreement_test.cpp DEPS aniclipart::svg PNG::PNG LABELS slow)
