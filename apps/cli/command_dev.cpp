@@ -5,6 +5,7 @@
 // Components come from one table (kDevComponents below): adding a network means adding a row.
 #include <ATen/ATen.h>
 #include <CLI/CLI.hpp>
+#include <torch/version.h>
 
 #include <cstdio>
 #include <functional>
@@ -259,6 +260,11 @@ ModelOptions parse_options(const std::string& device, const std::string& dtype) 
   else if (dtype == "float16") o.dtype = at::kHalf;
   else if (dtype == "bfloat16") o.dtype = at::kBFloat16;
   else throw usage_error("--dtype must be float32, float16 or bfloat16, got '" + dtype + "'");
+#if TORCH_VERSION_MAJOR < 2
+  if (o.device.is_cpu() && o.dtype == at::kHalf)
+    throw usage_error("--dtype float16 needs --device cuda: LibTorch 1.x has no CPU float16 LayerNorm/GroupNorm "
+                      "(use bfloat16 or float32 on the CPU)");
+#endif
   return o;
 }
 

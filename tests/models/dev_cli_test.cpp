@@ -3,6 +3,7 @@
 #include <ATen/ATen.h>
 #include <gtest/gtest.h>
 #include <sys/wait.h>
+#include <torch/version.h>
 
 #include <cstdio>
 #include <cstdlib>
@@ -193,4 +194,22 @@ TEST(dev_forward, missing_input_tensor_and_unknown_component) {
   r = run_cli("dev forward --model " + fx("tiny-t2v") + " --component nope --inputs " + dir + "/in.safetensors -o " + dir +
               "/o.safetensors");
   EXPECT_EQ(r.code, 1) << r.out;
+}
+
+TEST(dev_forward, bfloat16_on_cpu_and_float16_needs_cuda) {
+  const std::string dir = tmp_dir("dtype");
+  const std::string base = "dev forward --model " + fx("tiny-t2v") + " --component text_encoder --inputs " +
+                           fx("parity/text_encoder.safetensors") + " -o " + dir + "/te.safetensors";
+  CliResult r = run_cli(base + " --dtype bfloat16");
+  ASSERT_EQ(r.code, 0) << r.out;
+  const at::Tensor got = SafetensorsFile::open(dir + "/te.safetensors").tensor("last_hidden_state");
+  EXPECT_EQ(got.scalar_type(), at::kFloat);  // written as float32
+  const double e = test::rel_l2(got, SafetensorsFile::open(fx("parity/text_encoder.safetensors")).tensor("last_hidden_state"));
+  EXPECT_LT(e, 3e-2);  // bfloat16 compute
+  EXPECT_GT(e, 1e-5);  // ... really computed in bfloat16
+#if TORCH_VERSION_MAJOR < 2
+  r = run_cli(base + " --dtype float16");
+  EXPECT_EQ(r.code, 1) << r.out;
+  EXPECT_NE(r.out.find("cuda"), std::string::npos) << r.out;
+#endif
 }
