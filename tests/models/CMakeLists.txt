@@ -24,6 +24,7 @@ if(TARGET aniclipart)
   aniclipart_add_test(models_cli_tests
     SOURCES
       dev_cli_test.cpp
+      dev_t2v_cli_test.cpp
     DEPS aniclipart::models)
   add_dependencies(models_cli_tests aniclipart)
   target_compile_definitions(models_cli_tests PRIVATE ANICLIPART_CLI="$<TARGET_FILE:aniclipart>")
