@@ -1,6 +1,7 @@
 #include "svg/number_lexer.h"
 
 #include <charconv>
+#include <cstring>
 #include <cmath>
 #include <system_error>
 
@@ -46,7 +47,19 @@ NumberStatus read_number(Cursor& c, double& out) {
       if (int_digits == 0) return NumberStatus::Invalid;
     }
   }
-  if (int_digits == 0 && frac_digits == 0) return NumberStatus::Invalid;
+  if (int_digits == 0 && frac_digits == 0) {
+    // "NaN", "Inf", "Infinity" are not SVG numbers; they are refused like overflow, as a document
+    // that contains them is broken rather than merely unsupported.
+    for (const char* word : {"infinity", "inf", "nan"}) {
+      const size_t n = std::strlen(word);
+      if (static_cast<size_t>(c.end - q) >= n && iequals(std::string_view(q, n), word)) {
+        c.p = q + n;
+        out = 0;
+        return NumberStatus::OutOfRange;
+      }
+    }
+    return NumberStatus::Invalid;
+  }
   // An exponent only counts when digits follow ("1e" followed by "m" is the number 1 then "em").
   if (q < c.end && (*q == 'e' || *q == 'E')) {
     const char* e = q + 1;

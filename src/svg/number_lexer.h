@@ -29,8 +29,8 @@ bool skip_ws(Cursor& c);
 bool skip_comma_ws(Cursor& c);
 
 /// Reads an SVG/CSS number (sign, digits, fraction, exponent) at the cursor. On Ok advances past
-/// it; on Invalid leaves the cursor where it was; on OutOfRange (overflow to ±inf) advances past
-/// it and sets `out` to 0. Never produces NaN or infinity.
+/// it; on Invalid leaves the cursor where it was; on OutOfRange (overflow to ±inf, or the words
+/// NaN / Inf / Infinity) advances past it and sets `out` to 0. Never produces NaN or infinity.
 NumberStatus read_number(Cursor& c, double& out);
 
 /// Reads one arc flag character '0' or '1' (flags may be packed without separators).

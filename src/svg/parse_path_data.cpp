@@ -136,7 +136,7 @@ PathData parse_path_data(std::string_view d) {
       const NumberStatus st = detail::read_number(c, a[i]);
       if (st == NumberStatus::OutOfRange) {
         r.out_of_range = true;
-        fail("number out of range in path data");
+        fail("number out of range or not finite in path data");
         ok = false;
       } else if (st == NumberStatus::Invalid) {
         fail("expected a number in path data");

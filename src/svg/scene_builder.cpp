@@ -121,7 +121,7 @@ double SceneBuilder::length_attr(const pugi::xml_node& el, const char* name, dou
   Length l;
   const LengthStatus st = parse_length(a.value(), l);
   if (st == LengthStatus::OutOfRange)
-    fail(el, str_cat("number out of range in attribute ", name, "=\"", a.value(), "\""));
+    fail(el, str_cat("number out of range or not finite in attribute ", name, "=\"", a.value(), "\""));
   if (st == LengthStatus::Invalid) {
     warnings_.add(str_cat("invalid length in attribute '", name, "' ignored"));
     return fallback;
@@ -174,7 +174,7 @@ Scene SceneBuilder::build() {
     Length l;
     const LengthStatus st = parse_length(a.value(), l);
     if (st == LengthStatus::OutOfRange)
-      fail(root, str_cat("number out of range in attribute ", name, "=\"", a.value(), "\""));
+      fail(root, str_cat("number out of range or not finite in attribute ", name, "=\"", a.value(), "\""));
     if (st == LengthStatus::Invalid || l.value < 0) {
       warnings_.add(str_cat("invalid root ", name, " ignored"));
       continue;

@@ -20,7 +20,7 @@ void SceneBuilder::render_shape(const pugi::xml_node& el, const std::string& nam
     if (!d) return;
     PathData pd = parse_path_data(d.value());
     if (pd.out_of_range)
-      fail(el, str_cat("number out of range in path data at offset ", pd.error_offset));
+      fail(el, str_cat("number out of range or not finite in path data at offset ", pd.error_offset));
     if (!pd.error.empty()) warnings_.add("malformed path data (" + pd.error + "): drawn up to the error");
     contours = std::move(pd.contours);
   } else if (name == "rect") {
@@ -50,7 +50,7 @@ void SceneBuilder::render_shape(const pugi::xml_node& el, const std::string& nam
   } else {  // polyline, polygon
     bool error = false, out_of_range = false;
     contours = poly_contours(el.attribute("points").value(), name == "polygon", error, out_of_range);
-    if (out_of_range) fail(el, "number out of range in attribute points");
+    if (out_of_range) fail(el, "number out of range or not finite in attribute points");
     if (error) warnings_.add("malformed points list: drawn up to the error");
   }
   if (contours.empty()) return;

@@ -69,6 +69,7 @@ std::vector<BadCase> bad_cases() {
       {"no_size_nothing_drawn", "<svg xmlns='http://www.w3.org/2000/svg'/>"},
       {"huge_number", open + "<path d='M0 0 L1e300 1'/></svg>"},
       {"overflow", open + "<path d='M0 0 L1e999 1'/></svg>"},
+      {"nan", open + "<rect width='NaN' height='1'/></svg>"},
       {"deep", open + deep + "</svg>"},
       {"use_cycle", open + "<g id='a'><use href='#a'/></g></svg>"},
       {"use_bomb", open + "<defs>" + bomb + "</defs><use href='#l12'/></svg>"},

@@ -32,7 +32,7 @@ TEST(parse_length, invalid_and_out_of_range) {
   EXPECT_EQ(parse_length("px", l), LengthStatus::Invalid);
   EXPECT_EQ(parse_length("10 px", l), LengthStatus::Invalid);
   EXPECT_EQ(parse_length("10qq", l), LengthStatus::Invalid);
-  EXPECT_EQ(parse_length("NaN", l), LengthStatus::Invalid);
-  EXPECT_EQ(parse_length("inf", l), LengthStatus::Invalid);
+  EXPECT_EQ(parse_length("NaN", l), LengthStatus::OutOfRange);
+  EXPECT_EQ(parse_length("inf", l), LengthStatus::OutOfRange);
   EXPECT_EQ(parse_length("1e999", l), LengthStatus::OutOfRange);
 }

@@ -22,16 +22,18 @@ TEST(read_number, svg_number_grammar) {
 }
 
 TEST(read_number, invalid_leaves_cursor_and_overflow_is_out_of_range) {
-  for (const char* bad : {"", ".", "-", "+.", "e5", "nan", "inf", "x1"}) {
+  for (const char* bad : {"", ".", "-", "+.", "e5", "x1", "in"}) {
     Cursor cur(bad);
     double v = 0;
     EXPECT_EQ(read_number(cur, v), NumberStatus::Invalid) << bad;
     EXPECT_EQ(cur.p, bad) << bad;
   }
-  Cursor cur("1e309");
-  double v = 5;
-  EXPECT_EQ(read_number(cur, v), NumberStatus::OutOfRange);
-  EXPECT_EQ(v, 0);
+  for (const char* huge : {"1e309", "-1e400", "NaN", "inf", "-Infinity", "+nan"}) {
+    Cursor cur(huge);
+    double v = 5;
+    EXPECT_EQ(read_number(cur, v), NumberStatus::OutOfRange) << huge;
+    EXPECT_EQ(v, 0) << huge;
+  }
 }
 
 TEST(read_flag, single_characters) {

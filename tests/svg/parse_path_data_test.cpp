@@ -169,9 +169,10 @@ TEST(parse_path_data, overflow_is_flagged_out_of_range) {
   EXPECT_FALSE(tiny.out_of_range);
 }
 
-TEST(parse_path_data, nan_and_inf_words_are_syntax_errors) {
-  EXPECT_FALSE(parse_path_data("M0 0 L nan 1").error.empty());
-  EXPECT_FALSE(parse_path_data("M0 0 L inf 1").error.empty());
+TEST(parse_path_data, nan_and_inf_words_are_flagged_out_of_range) {
+  EXPECT_TRUE(parse_path_data("M0 0 L nan 1").out_of_range);
+  EXPECT_TRUE(parse_path_data("M0 0 L 1 -Inf").out_of_range);
+  EXPECT_FALSE(parse_path_data("M0 0 L x 1").out_of_range);
 }
 
 TEST(parse_path_data, million_commands_parse_completely) {

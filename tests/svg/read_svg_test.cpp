@@ -214,10 +214,10 @@ TEST(read_svg_string, bad_input_not_xml_not_svg_empty) {
 }
 
 TEST(read_svg_string, bad_input_absurd_numbers) {
-  EXPECT_NE(bad(doc("<path d='M0 0 L1e400 1'/>")).find("number out of range in path data"), std::string::npos);
+  EXPECT_NE(bad(doc("<path d='M0 0 L1e400 1'/>")).find("number out of range or not finite in path data"), std::string::npos);
   EXPECT_NE(bad(doc("<path d='M0 0 L1e300 1'/>")).find("coordinates out of range"), std::string::npos);
   EXPECT_NE(bad(doc("<g transform='scale(1e300)'><path d='M1 1 L2 2'/></g>")).find("out of range"), std::string::npos);
-  EXPECT_NE(bad(doc("<rect width='1e999' height='1'/>")).find("number out of range in attribute width"),
+  EXPECT_NE(bad(doc("<rect width='1e999' height='1'/>")).find("number out of range or not finite in attribute width"),
             std::string::npos);
   EXPECT_NE(bad(doc("", "width='1e300' height='10'")).find("exceeds the limit"), std::string::npos);
   EXPECT_NE(bad(doc("", "width='1e999' height='10'")).find("out of range"), std::string::npos);
@@ -225,11 +225,16 @@ TEST(read_svg_string, bad_input_absurd_numbers) {
   EXPECT_NE(bad(doc("<polygon points='0 0 1e999 1'/>")).find("out of range"), std::string::npos);
 }
 
-TEST(read_svg_string, nan_and_inf_words_are_invalid_values_not_numbers) {
-  const Scene s = read(doc("<rect width='NaN' height='1'/><rect width='2' height='inf'/><path d='M0 0 L NaN 1'/>"
-                           "<g transform='scale(nan)'><rect width='1' height='1'/></g>"));
-  ASSERT_EQ(s.paths.size(), 1u);  // only the rect in the ignored transform remains
-  EXPECT_EQ(s.warnings.size(), 4u);  // width, height, path data, transform
+TEST(read_svg_string, nan_and_inf_in_attributes_are_bad_input) {
+  EXPECT_NE(bad(doc("<rect width='NaN' height='1'/>")).find("not finite in attribute width"), std::string::npos);
+  EXPECT_NE(bad(doc("<rect width='2' height='inf'/>")).find("not finite"), std::string::npos);
+  EXPECT_NE(bad(doc("<path d='M0 0 L NaN 1'/>")).find("not finite in path data"), std::string::npos);
+  EXPECT_NE(bad(doc("<polyline points='0 0 1 Infinity'/>")).find("not finite"), std::string::npos);
+  EXPECT_NE(bad(doc("", "width='NaN' height='10'")).find("not finite"), std::string::npos);
+  // In a transform the list is invalid and ignored (as librsvg does), with a warning.
+  const Scene s = read(doc("<g transform='scale(nan)'><rect width='1' height='1'/></g>"));
+  EXPECT_EQ(s.paths.size(), 1u);
+  EXPECT_EQ(s.warnings.size(), 1u);
 }
 
 TEST(read_svg_string, deep_nesting_is_refused_without_recursion) {
