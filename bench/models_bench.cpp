@@ -44,6 +44,13 @@ void BM_UNet3DForward_Real_B2F24_32x32(benchmark::State& state) {
 }
 BENCHMARK(BM_UNet3DForward_Real_B2F24_32x32)->Iterations(1)->Unit(benchmark::kSecond);
 
+// The same network with 2 frames: cost is linear in F (t2v-networks.md §6), so this is the CPU-feasible
+// figure on a loaded machine; × 12 estimates F = 24.
+void BM_UNet3DForward_Real_B2F2_32x32(benchmark::State& state) {
+  run_unet(state, "fixtures/manifests/real_configs/text-to-video-ms-1.7b/unet/config.json", 2, 2, 32);
+}
+BENCHMARK(BM_UNet3DForward_Real_B2F2_32x32)->Iterations(1)->Unit(benchmark::kSecond);
+
 // The tiny fixture architecture (900 k parameters): overhead-dominated, for regressions in the glue code.
 void BM_UNet3DForward_Tiny_B2F3_8x8(benchmark::State& state) {
   run_unet(state, "fixtures/tiny-t2v/unet/config.json", 2, 3, 8);
