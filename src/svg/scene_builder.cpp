@@ -214,8 +214,9 @@ Scene SceneBuilder::build() {
     }
   } else {
     // No intrinsic size: rsvg-convert sizes the output to the drawing's ink extents (without
-    // moving the drawing). Percentages then resolve against librsvg's fallback viewport.
-    frame.vp_w = frame.vp_h = 100;
+    // moving the drawing). rsvg-convert measures it in a unit viewport, so percentages resolve
+    // against 1 x 1 (width="50%" is 0.5 px).
+    frame.vp_w = frame.vp_h = 1;
   }
 
   if (!root_style.display) {

@@ -51,6 +51,7 @@ const SizeCase kCases[] = {
     {"viewBox='0 0 -10 10'", kRect, 0, 0},
     {"", "", 0, 0},
     {"width='10px' height=' 10 '", kRect, 10, 10},
+    {"", "<rect x='10%' width='50%' height='20'/>", 1, 20},
 };
 }  // namespace
 
