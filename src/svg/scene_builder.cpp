@@ -330,7 +330,8 @@ void SceneBuilder::render_element(const pugi::xml_node& el, const Frame& parent,
 }
 
 // A nested <svg> (use == nullptr), or a <symbol> / <svg> instanced by the <use> element `*use`:
-// a new viewport with its own viewBox; clipping to the viewport is not applied.
+// a new viewport with its own viewBox. Clipping to the viewport is not applied: when the content
+// reaches outside it and overflow is not visible, one warning says so.
 void SceneBuilder::render_viewport(const pugi::xml_node& el, const pugi::xml_node* use, const Frame& frame,
                                    int depth) {
   Frame f = frame;
@@ -367,7 +368,39 @@ void SceneBuilder::render_viewport(const pugi::xml_node& el, const pugi::xml_nod
       warnings_.add("invalid viewBox ignored");
     }
   }
+  const size_t first_path = scene_.paths.size();
   render_children(el, f, depth + 1);
+  warn_if_viewport_clips(el, frame.ctm * Affine::translate(x, y), w, h, first_path);
+}
+
+// SVG clips a nested viewport's content unless overflow is visible or auto (the UA default for
+// <svg> and <symbol> is hidden). Clipping is not represented in the scene, so content that reaches
+// outside the viewport (w × h in the space `to_canvas` maps to canvas pixels) gets a warning.
+void SceneBuilder::warn_if_viewport_clips(const pugi::xml_node& el, const Affine& to_canvas, double w, double h,
+                                          size_t first_path) {
+  std::string overflow = std::string(trim(el.attribute("overflow").value()));
+  const std::string style = el.attribute("style").value();
+  const size_t k = style.find("overflow");
+  if (k != std::string::npos) {
+    const size_t colon = style.find(':', k), end = style.find(';', k);
+    if (colon != std::string::npos) overflow = std::string(trim(std::string_view(style).substr(colon + 1, end == std::string::npos ? std::string::npos : end - colon - 1)));
+  }
+  if (overflow == "visible" || overflow == "auto") return;
+  if (!(std::fabs(to_canvas.det()) > 0)) return;
+  const Affine back = to_canvas.inverse();
+  const double eps = 1e-6 * std::max(w, h);
+  for (size_t i = first_path; i < scene_.paths.size(); ++i) {
+    const Path& p = scene_.paths[i];
+    const double pad = p.stroke.visible() ? 0.5 * p.stroke_style.width / std::sqrt(std::fabs(to_canvas.det())) : 0;
+    for (const Contour& c : p.contours)
+      for (const Vec2& v : c.points) {
+        const Vec2 q = back.apply(v);
+        if (q.x - pad < -eps || q.y - pad < -eps || q.x + pad > w + eps || q.y + pad > h + eps) {
+          warnings_.add(str_cat("clipping to a nested <", local_name(el), "> viewport not applied"));
+          return;
+        }
+      }
+  }
 }
 
 void SceneBuilder::render_use(const pugi::xml_node& el, const Frame& frame, int depth) {

@@ -45,6 +45,8 @@ class SceneBuilder {
   void render_children(const pugi::xml_node& el, const Frame& frame, int depth);
   void render_use(const pugi::xml_node& el, const Frame& frame, int depth);
   void render_viewport(const pugi::xml_node& el, const pugi::xml_node* use, const Frame& frame, int depth);
+  void warn_if_viewport_clips(const pugi::xml_node& el, const Affine& to_canvas, double w, double h,
+                              size_t first_path);
   void render_shape(const pugi::xml_node& el, const std::string& name, const Frame& frame);
   void emit(const pugi::xml_node& el, const std::string& name, std::vector<Contour> contours,
             const Frame& frame);

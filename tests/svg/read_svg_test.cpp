@@ -300,3 +300,20 @@ TEST(read_svg_file, reads_the_test_data) {
   EXPECT_EQ(s.width, 64);
   EXPECT_EQ(s.paths.size(), 4u);
 }
+
+TEST(read_svg_string, nested_viewport_clipping_is_warned_when_content_overflows) {
+  // A 20×20 nested viewport; the circle reaches outside it. Clipping is not represented, so the
+  // parser says so instead of losing it silently.
+  const std::string over = "<svg x='10' y='10' width='20' height='20'><circle cx='15' cy='15' r='10'/></svg>";
+  Scene s = read(doc(over));
+  ASSERT_EQ(s.warnings.size(), 1u);
+  EXPECT_NE(s.warnings[0].find("clipping to a nested <svg> viewport not applied"), std::string::npos);
+  s = read(doc("<svg x='10' y='10' width='20' height='20' overflow='visible'><circle cx='15' cy='15' r='10'/></svg>"));
+  EXPECT_TRUE(s.warnings.empty());
+  s = read(doc("<svg x='10' y='10' width='20' height='20' viewBox='0 0 10 10'><circle cx='5' cy='5' r='4'/></svg>"));
+  EXPECT_TRUE(s.warnings.empty());
+  s = read(doc("<defs><symbol id='s' viewBox='0 0 10 10'><rect x='-2' width='10' height='10'/></symbol></defs>"
+               "<use href='#s' width='20' height='20'/>"));
+  ASSERT_EQ(s.warnings.size(), 1u);
+  EXPECT_NE(s.warnings[0].find("<symbol>"), std::string::npos);
+}
