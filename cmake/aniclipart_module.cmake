@@ -28,5 +28,7 @@ function(aniclipart_add_test name)
   if(NOT labels)
     set(labels fast)
   endif()
-  gtest_discover_tests(${name} PROPERTIES LABELS "${labels}" DISCOVERY_TIMEOUT 60)
+  # Test names in CTest are prefixed with the executable ("raster_tests.render_scene.…"), so
+  # `ctest -R raster_` selects a module.
+  gtest_discover_tests(${name} TEST_PREFIX "${name}." PROPERTIES LABELS "${labels}" DISCOVERY_TIMEOUT 60)
 endfunction()

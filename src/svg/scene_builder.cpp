@@ -196,7 +196,7 @@ Scene SceneBuilder::build() {
   Frame frame;
   frame.style = root_style;
   if (size) {
-    const double w = round_to_float(size->x), h = round_to_float(size->y);
+    const double w = size->x, h = size->y;
     if (!(w > 0) || !(h > 0))
       fail(root, str_cat("the document has no size (width ", w, ", height ", h, "): nothing to render"));
     if (!(w <= options_.max_document_size) || !(h <= options_.max_document_size))

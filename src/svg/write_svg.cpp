@@ -1,5 +1,7 @@
 #include "aniclipart/svg/write_svg.h"
 
+#include "aniclipart/svg/length.h"
+
 #include <charconv>
 #include <cmath>
 #include <map>
@@ -21,6 +23,20 @@ std::string num(double v) {
   std::string s;
   put_number(s, v);
   return s;
+}
+
+// `px` as a length the reader turns back into exactly `px`: a single-precision number in px, pt,
+// pc, in, cm or mm (the first that round-trips), else plain px.
+std::string exact_length(double px) {
+  const std::pair<Length::Unit, const char*> units[] = {{Length::Unit::None, ""}, {Length::Unit::Pt, "pt"},
+                                                        {Length::Unit::Pc, "pc"},  {Length::Unit::In, "in"},
+                                                        {Length::Unit::Cm, "cm"},  {Length::Unit::Mm, "mm"}};
+  for (const auto& [unit, suffix] : units) {
+    const double per = length_to_px(Length{1.0, unit}, 16, 0);
+    const double v = static_cast<double>(static_cast<float>(px / per));
+    if (length_to_px(Length{v, unit}, 16, 0) == px) return num(v) + suffix;
+  }
+  return num(px);
 }
 
 std::string escape(const std::string& s) {
@@ -228,9 +244,16 @@ std::string write_svg(const Scene& scene) {
     body += "</g>\n";
   }
   std::string o = "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n";
-  o += "<svg xmlns=\"http://www.w3.org/2000/svg\" xmlns:aniclipart=\"urn:aniclipart:svg\" width=\"" +
-       num(scene.width) + "\" height=\"" + num(scene.height) + "\" viewBox=\"0 0 " + num(scene.width) + " " +
-       num(scene.height) + "\">\n";
+  // The reader parses the root's numbers in single precision and converts units in double, as
+  // librsvg does. A size that is a float in px gets a matching viewBox; any other (e.g. 400pt =
+  // 533.33… px) is written in the unit that reproduces it exactly, without a viewBox (user units
+  // are then pixels), so that reading the output gives back the same size and points.
+  const std::string w = exact_length(scene.width), h = exact_length(scene.height);
+  const bool float_px = w.find_first_not_of("0123456789.e+-") == std::string::npos &&
+                        h.find_first_not_of("0123456789.e+-") == std::string::npos;
+  o += "<svg xmlns=\"http://www.w3.org/2000/svg\" xmlns:aniclipart=\"urn:aniclipart:svg\" width=\"" + w +
+       "\" height=\"" + h + "\"" +
+       (float_px ? " viewBox=\"0 0 " + num(scene.width) + " " + num(scene.height) + "\"" : std::string()) + ">\n";
   if (!table.texts.empty()) {
     o += "<defs>\n";
     for (size_t i = 0; i < table.texts.size(); ++i) {

@@ -75,10 +75,20 @@ TEST(document_size, matches_rsvg_convert_on_every_case) {
   }
 }
 
-TEST(document_size, natural_size_is_not_rounded) {
+TEST(document_size, natural_size_converts_units_in_double) {
+  // The number is single precision (2 → 2.0f); the unit conversion is double, as in librsvg:
+  // rsvg-convert -w 256 -h 256 -a on a 400pt × 375pt document writes 256 × 240 (not 241, which
+  // 533.333313… px, the float-rounded size, would give).
   const Scene s = test::read("<svg xmlns='http://www.w3.org/2000/svg' width='1in' height='2cm'/>");
   EXPECT_EQ(s.width, 96);
-  EXPECT_EQ(s.height, static_cast<double>(static_cast<float>(2 * 96 / 2.54)));
+  EXPECT_EQ(s.height, 2.0 * 96 / 2.54);
+  const Scene t = test::read("<svg xmlns='http://www.w3.org/2000/svg' width='400pt' height='375pt'/>");
+  OutputSizeRequest r;
+  r.width = r.height = 256;
+  r.keep_aspect_ratio = true;
+  const PixelSize px = rsvg_output_size(t.width, t.height, r);
+  EXPECT_EQ(px.width, 256);
+  EXPECT_EQ(px.height, 240);
 }
 
 TEST(document_size, root_preserve_aspect_ratio_maps_the_view_box) {
