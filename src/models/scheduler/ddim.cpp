@@ -4,18 +4,16 @@
 #include <nlohmann/json.hpp>
 
 #include <cmath>
-#include <fstream>
-#include <sstream>
 
+#include "aniclipart/core/atomic_file.h"
 #include "aniclipart/core/error.h"
+#include "models/config_json.h"
 
 namespace aniclipart::models {
 
+using detail::read_if_present;
+
 namespace {
-template <typename T>
-void read_if_present(const nlohmann::json& j, const char* key, T& out) {
-  if (j.contains(key) && !j.at(key).is_null()) out = j.at(key).get<T>();
-}
 constexpr double kPi = 3.14159265358979323846;
 }  // namespace
 
@@ -56,11 +54,7 @@ SchedulerConfig SchedulerConfig::from_json(const std::string& json_text, const s
 }
 
 SchedulerConfig SchedulerConfig::from_file(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw input_error(path, "cannot open the scheduler config");
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return from_json(ss.str(), path);
+  return from_json(core::read_file(path), path);
 }
 
 at::Tensor make_betas(const SchedulerConfig& c) {

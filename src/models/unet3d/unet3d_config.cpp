@@ -2,19 +2,14 @@
 
 #include <nlohmann/json.hpp>
 
-#include <fstream>
-#include <sstream>
 
+#include "aniclipart/core/atomic_file.h"
 #include "aniclipart/core/error.h"
+#include "models/config_json.h"
 
 namespace aniclipart::models {
 
-namespace {
-template <typename T>
-void read_if_present(const nlohmann::json& j, const char* key, T& out) {
-  if (j.contains(key) && !j.at(key).is_null()) out = j.at(key).get<T>();
-}
-}  // namespace
+using detail::read_if_present;
 
 UNet3DConfig UNet3DConfig::from_json(const std::string& json_text, const std::string& source) {
   UNet3DConfig c;
@@ -68,11 +63,7 @@ UNet3DConfig UNet3DConfig::from_json(const std::string& json_text, const std::st
 }
 
 UNet3DConfig UNet3DConfig::from_file(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw input_error(path, "cannot open the UNet config");
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return from_json(ss.str(), path);
+  return from_json(core::read_file(path), path);
 }
 
 }  // namespace aniclipart::models

@@ -2,19 +2,14 @@
 
 #include <nlohmann/json.hpp>
 
-#include <fstream>
-#include <sstream>
 
+#include "aniclipart/core/atomic_file.h"
 #include "aniclipart/core/error.h"
+#include "models/config_json.h"
 
 namespace aniclipart::models {
 
-namespace {
-template <typename T>
-void read_if_present(const nlohmann::json& j, const char* key, T& out) {
-  if (j.contains(key) && !j.at(key).is_null()) out = j.at(key).get<T>();
-}
-}  // namespace
+using detail::read_if_present;
 
 VAEConfig VAEConfig::from_json(const std::string& json_text, const std::string& source) {
   VAEConfig c;
@@ -58,11 +53,7 @@ VAEConfig VAEConfig::from_json(const std::string& json_text, const std::string& 
 }
 
 VAEConfig VAEConfig::from_file(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw input_error(path, "cannot open the VAE config");
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return from_json(ss.str(), path);
+  return from_json(core::read_file(path), path);
 }
 
 }  // namespace aniclipart::models
