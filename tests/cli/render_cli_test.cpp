@@ -19,8 +19,11 @@ struct CliRun {
   std::string err;
 };
 
+// Each test has its own scratch folder and stderr file: CTest runs the tests in parallel.
+std::string test_name() { return testing::UnitTest::GetInstance()->current_test_info()->name(); }
+
 CliRun run_cli(const std::string& args) {
-  const std::string errfile = aniclipart::test::temp_dir() + "/aniclipart_cli_stderr.txt";
+  const std::string errfile = aniclipart::test::temp_dir() + "/aniclipart_cli_stderr_" + test_name() + ".txt";
   const std::string cmd = std::string(ANICLIPART_CLI) + " " + args + " 2>" + errfile + " >/dev/null";
   const int status = std::system(cmd.c_str());
   CliRun r;
@@ -31,7 +34,7 @@ CliRun run_cli(const std::string& args) {
 }
 
 fs::path scratch() {
-  fs::path d = fs::path(aniclipart::test::temp_dir()) / "aniclipart_cli_render";
+  fs::path d = fs::path(aniclipart::test::temp_dir()) / ("aniclipart_cli_render_" + test_name());
   fs::remove_all(d);
   fs::create_directories(d);
   return d;
@@ -85,8 +88,8 @@ TEST(render_cli, usage_errors_exit_1) {
   const fs::path d = scratch();
   const std::string in = std::string(ANICLIPART_SOURCE_DIR) + "/examples/clipart/dancer.svg";
   EXPECT_EQ(run_cli("render " + in).code, 1);                                        // no -o
-  EXPECT_EQ(run_cli("render " + in + " -o x.png --canvas 64 -w 10").code, 1);       // conflicting sizes
-  EXPECT_EQ(run_cli("render " + in + " -o x.png -b notacolour").code, 1);           // bad colour
-  EXPECT_EQ(run_cli("render " + in + " -o x.png --width -3").code, 1);              // bad number
+  EXPECT_EQ(run_cli("render " + in + " -o " + (d / "x.png").string() + " --canvas 64 -w 10").code, 1);       // conflicting sizes
+  EXPECT_EQ(run_cli("render " + in + " -o " + (d / "x.png").string() + " -b notacolour").code, 1);           // bad colour
+  EXPECT_EQ(run_cli("render " + in + " -o " + (d / "x.png").string() + " --width -3").code, 1);              // bad number
   EXPECT_EQ(run_cli("nosuchcommand").code, 1);
 }
