@@ -14,5 +14,8 @@ void add_normalize_command(CLI::App& app);  // normalize: SVG → normalized SVG
 void add_dev_commands(CLI::App& app);       // dev: forward, tokenize, keys (model parity tools)
 void add_pose_command(CLI::App& app);       // pose: rig.json + keypoint targets → deformed meshes (ARAP/LBS)
 void add_rig_command(CLI::App& app);        // rig: SVG → rig.json (keypoints, bones, mesh, bindings)
+void add_export_command(CLI::App& app);     // export: anim.json → GIF, MP4, WebP, PNG, SVG, Lottie, HTML
+void add_eval_command(CLI::App& app);       // eval: vector motion metrics, CLIP / X-CLIP scores
+void add_animate_command(CLI::App& app);    // animate: SVG/PNG + prompt → animation (video SDS)
 
 }  // namespace aniclipart::cli

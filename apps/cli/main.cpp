@@ -34,6 +34,15 @@ int main(int argc, char** argv) {
   aniclipart::cli::add_dev_commands(app);
   aniclipart::cli::add_pose_command(app);
   aniclipart::cli::add_rig_command(app);
+#ifdef ANICLIPART_CLI_HAS_EXPORT
+  aniclipart::cli::add_export_command(app);
+#endif
+#ifdef ANICLIPART_CLI_HAS_EVAL
+  aniclipart::cli::add_eval_command(app);
+#endif
+#ifdef ANICLIPART_CLI_HAS_ANIMATE
+  aniclipart::cli::add_animate_command(app);
+#endif
   aniclipart::core::install_interrupt_cleanup();
   try {
     app.parse(argc, argv);
