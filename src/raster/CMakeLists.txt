@@ -7,5 +7,7 @@ aniclipart_add_module(raster
     layer_geometry.cpp
     rasterize_cpu.cpp
     rasterize.cpp
+    warp_texture_cpu.cpp
+    warp_texture.cpp
   PUBLIC_DEPS aniclipart::core aniclipart_torch
   PCH_TORCH)
