@@ -6,6 +6,9 @@
 #include "aniclipart/deform/warp.h"
 #include "aniclipart/deform/warp_scene.h"
 
+#include <cmath>
+#include <vector>
+
 namespace aniclipart::deform {
 namespace {
 
@@ -66,6 +69,45 @@ TEST(WarpScene, WritesPointsPerFrameKeepingStructure) {
   EXPECT_DOUBLE_EQ(frames[1].paths[0].contours[1].points[3].y, 16 + 15);
   EXPECT_DOUBLE_EQ(frames[0].paths[0].contours[0].points[0].y, 1);
   EXPECT_THROW(warp_scene(s, at::zeros({1, 7, 2}, at::kDouble)), Error);
+}
+
+TEST(WarpScene, GradientsFollowTheirPathsRigidMotion) {
+  svg::Scene s;
+  s.width = s.height = 64;
+  svg::Path p;
+  svg::Contour c;
+  c.points = {{10, 10}, {20, 10}, {20, 20}, {10, 20}};
+  p.contours = {c};
+  p.fill.kind = svg::Paint::Kind::Gradient;
+  p.fill.gradient.p0 = {0, 0};
+  p.fill.gradient.p1 = {1, 0};
+  p.fill.gradient.to_canvas = {10, 0, 0, 10, 10, 15};  // objectBoundingBox-like: (0,0)→(10,15), (1,0)→(20,15)
+  s.paths = {p};
+  // Rotate by 90° about (15, 15), then scale ×2 about the origin and translate by (3, −4).
+  const double ang = M_PI / 2, k = 2;
+  std::vector<double> v;
+  auto motion = [&](svg::Vec2 q) {
+    const double x = q.x - 15, y = q.y - 15;
+    const double rx = std::cos(ang) * x - std::sin(ang) * y + 15, ry = std::sin(ang) * x + std::cos(ang) * y + 15;
+    return svg::Vec2{k * rx + 3, k * ry - 4};
+  };
+  for (const auto& q : c.points) {
+    const svg::Vec2 m = motion(q);
+    v.push_back(m.x), v.push_back(m.y);
+  }
+  const auto frames = warp_scene(s, at::tensor(v, at::kDouble).reshape({1, 4, 2}));
+  const svg::Affine& g = frames[0].paths[0].fill.gradient.to_canvas;
+  for (const svg::Vec2 q : {svg::Vec2{0, 0}, svg::Vec2{1, 0}, svg::Vec2{0.3, 0.7}}) {
+    const svg::Vec2 expected = motion(p.fill.gradient.to_canvas.apply(q)), got = g.apply(q);
+    EXPECT_NEAR(got.x, expected.x, 1e-9);
+    EXPECT_NEAR(got.y, expected.y, 1e-9);
+  }
+  // Solid paints and the rest pose are left alone.
+  const auto rest = warp_scene(s, at::tensor(std::vector<double>{10, 10, 20, 10, 20, 20, 10, 20}, at::kDouble).reshape({1, 4, 2}));
+  const svg::Affine& r = rest[0].paths[0].fill.gradient.to_canvas;
+  EXPECT_NEAR(r.a, 10, 1e-12);
+  EXPECT_NEAR(r.e, 10, 1e-12);
+  EXPECT_NEAR(r.f, 15, 1e-12);
 }
 
 }  // namespace
