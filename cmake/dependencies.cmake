@@ -36,6 +36,11 @@ if(NOT ANICLIPART_TORCH_ONLY)
   find_package(nlohmann_json 3 REQUIRED)
   find_package(CLI11 CONFIG REQUIRED)
   find_package(PNG REQUIRED)
+  # Raster animation outputs (module video): giflib, libwebp with its mux/demux parts (animated
+  # WebP), FFmpeg's libav* (H.264 through libx264, decoding for probe_video).
+  pkg_check_modules(ANICLIPART_GIF REQUIRED IMPORTED_TARGET libgif)
+  pkg_check_modules(ANICLIPART_WEBP REQUIRED IMPORTED_TARGET libwebp libwebpmux libwebpdemux)
+  pkg_check_modules(ANICLIPART_LIBAV REQUIRED IMPORTED_TARGET libavformat libavcodec libswscale libavutil)
 endif()
 
 if(ANICLIPART_BUILD_TESTS)
