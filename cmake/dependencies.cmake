@@ -36,6 +36,10 @@ if(NOT ANICLIPART_TORCH_ONLY)
   find_package(nlohmann_json 3 REQUIRED)
   find_package(CLI11 CONFIG REQUIRED)
   find_package(PNG REQUIRED)
+  # Vector animation outputs (module vector_anim): libzip writes .lottie (dotLottie) archives;
+  # rlottie renders our Lottie files in its tests.
+  pkg_check_modules(ANICLIPART_LIBZIP REQUIRED IMPORTED_TARGET libzip)
+  pkg_check_modules(ANICLIPART_RLOTTIE REQUIRED IMPORTED_TARGET rlottie)
   # Raster animation outputs (module video): giflib, libwebp with its mux/demux parts (animated
   # WebP), FFmpeg's libav* (H.264 through libx264, decoding for probe_video).
   pkg_check_modules(ANICLIPART_GIF REQUIRED IMPORTED_TARGET libgif)

@@ -14,6 +14,7 @@ packages=(
   googletest libgtest-dev libgmock-dev libbenchmark-dev
   clang libclang-rt-14-dev
   librsvg2-bin openclipart-svg
+  libzip-dev librlottie-dev chromium
 )
 # Node.js and npm may come from elsewhere (a newer Node than Debian's); only install Debian's when absent.
 command -v npm >/dev/null 2>&1 || packages+=(nodejs npm)
@@ -44,5 +45,11 @@ if [ ! -f "$clip/.installed" ]; then
   (cd "$clip" && [ -f package.json ] || echo '{"name":"aniclipart-test-clipart","private":true}' > package.json)
   (cd "$clip" && npm install --silent --no-audit --no-fund @twemoji/svg@15.0.0 openmoji@15.0.0 >/dev/null)
   touch "$clip/.installed"
+fi
+# The Lottie specification's schema validator (module vector_anim's tests run it with node).
+if [ ! -f "$clip/node_modules/@lottie-animation-community/lottie-specs/package.json" ]; then
+  mkdir -p "$clip"
+  (cd "$clip" && [ -f package.json ] || echo '{"name":"aniclipart-test-clipart","private":true}' > package.json)
+  (cd "$clip" && npm install --silent --no-audit --no-fund @lottie-animation-community/lottie-specs@0.3.2 >/dev/null)
 fi
 echo "setup: ok" >&2

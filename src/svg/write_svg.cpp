@@ -92,9 +92,11 @@ std::string color_text(const Rgba& c) {
   return "rgba" + rgb.substr(3, rgb.size() - 4) + "," + num(static_cast<double>(c.a)) + ")";
 }
 
-std::string gradient_id(size_t i) { return "aniclipart-gradient-" + std::to_string(i); }
+std::string gradient_id(size_t i, const std::string& prefix = {}) {
+  return prefix + "aniclipart-gradient-" + std::to_string(i);
+}
 
-void write_gradient(std::string& o, const Gradient& g, const std::string& xml_id) {
+void write_gradient(std::string& o, const Gradient& g, const std::string& xml_id, const std::string& children = {}) {
   const bool lin = g.type == Gradient::Type::Linear;
   o += lin ? "<linearGradient" : "<radialGradient";
   o += " id=\"" + xml_id + "\" aniclipart:id=\"" + escape(g.id) + "\" gradientUnits=\"userSpaceOnUse\"";
@@ -117,6 +119,7 @@ void write_gradient(std::string& o, const Gradient& g, const std::string& xml_id
     o += "  <stop offset=\"" + num(s.offset) + "\" stop-color=\"" + rgb_text(c) + "\" stop-opacity=\"" +
          num(static_cast<double>(a)) + "\"/>\n";
   }
+  o += children;
   o += lin ? "</linearGradient>\n" : "</radialGradient>\n";
 }
 
@@ -124,9 +127,9 @@ void write_gradient(std::string& o, const Gradient& g, const std::string& xml_id
 struct GradientTable {
   std::map<std::string, size_t> index;
   std::vector<std::string> texts;  // with the placeholder id "@ID@"
-  size_t index_of(const Gradient& g) {
+  size_t index_of(const Gradient& g, const std::string& children = {}) {
     std::string t;
-    write_gradient(t, g, "@ID@");
+    write_gradient(t, g, "@ID@", children);
     auto it = index.find(t);
     if (it != index.end()) return it->second;
     index.emplace(t, texts.size());
@@ -135,11 +138,13 @@ struct GradientTable {
   }
 };
 
-std::string paint_text(const Paint& p, GradientTable& table) {
+std::string paint_text(const Paint& p, GradientTable& table, const std::string& id_prefix = {},
+                       const std::string& gradient_children = {}) {
   switch (p.kind) {
     case Paint::Kind::None: return "none";
     case Paint::Kind::Solid: return color_text(p.color);
-    case Paint::Kind::Gradient: return "url(#" + gradient_id(table.index_of(p.gradient)) + ")";
+    case Paint::Kind::Gradient:
+      return "url(#" + gradient_id(table.index_of(p.gradient, gradient_children), id_prefix) + ")";
   }
   return "none";
 }
@@ -194,11 +199,20 @@ std::vector<Frame> frames_of(const Path& p, const Scene& s) {
 
 }  // namespace
 
-std::string write_svg(const Scene& scene) {
+std::string path_data(const std::vector<Contour>& contours) {
+  std::string o;
+  put_path_data(o, contours);
+  return o;
+}
+
+std::string write_svg(const Scene& scene) { return write_svg(scene, SvgWriteHooks{}); }
+
+std::string write_svg(const Scene& scene, const SvgWriteHooks& hooks) {
   GradientTable table;
-  std::string body;
+  std::string body = hooks.body_prefix;
   std::vector<Frame> open;
-  for (const Path& p : scene.paths) {
+  for (size_t path_index = 0; path_index < scene.paths.size(); ++path_index) {
+    const Path& p = scene.paths[path_index];
     const std::vector<Frame> frames = frames_of(p, scene);
     size_t k = 0;
     while (k < open.size() && k < frames.size() && open[k] == frames[k]) ++k;
@@ -221,9 +235,11 @@ std::string write_svg(const Scene& scene) {
     if (p.element != "path") body += " aniclipart:element=\"" + escape(p.element) + "\"";
     body += " d=\"";
     put_path_data(body, p.contours);
-    body += "\" fill=\"" + paint_text(p.fill, table) + "\" fill-opacity=\"" + num(static_cast<double>(p.fill.opacity)) +
+    const std::string fill_children = hooks.gradient_children ? hooks.gradient_children(path_index, false) : "";
+    const std::string stroke_children = hooks.gradient_children ? hooks.gradient_children(path_index, true) : "";
+    body += "\" fill=\"" + paint_text(p.fill, table, hooks.id_prefix, fill_children) + "\" fill-opacity=\"" + num(static_cast<double>(p.fill.opacity)) +
             "\" fill-rule=\"" + (p.fill_rule == FillRule::NonZero ? "nonzero" : "evenodd") + "\"";
-    body += " stroke=\"" + paint_text(p.stroke, table) + "\" stroke-opacity=\"" +
+    body += " stroke=\"" + paint_text(p.stroke, table, hooks.id_prefix, stroke_children) + "\" stroke-opacity=\"" +
             num(static_cast<double>(p.stroke.opacity)) + "\"";
     const StrokeStyle& st = p.stroke_style;
     body += " stroke-width=\"" + num(st.width) + "\" stroke-linecap=\"";
@@ -236,8 +252,9 @@ std::string write_svg(const Scene& scene) {
     } else {
       for (size_t i = 0; i < st.dashes.size(); ++i) body += (i ? " " : "") + num(st.dashes[i]);
     }
-    body += "\" stroke-dashoffset=\"" + num(st.dash_offset) + "\" opacity=\"" + num(static_cast<double>(p.opacity)) +
-            "\"/>\n";
+    body += "\" stroke-dashoffset=\"" + num(st.dash_offset) + "\" opacity=\"" + num(static_cast<double>(p.opacity)) + "\"";
+    const std::string children = hooks.path_children ? hooks.path_children(path_index) : "";
+    body += children.empty() ? "/>\n" : ">\n" + children + "</path>\n";
   }
   while (!open.empty()) {
     open.pop_back();
@@ -258,7 +275,7 @@ std::string write_svg(const Scene& scene) {
     o += "<defs>\n";
     for (size_t i = 0; i < table.texts.size(); ++i) {
       std::string t = table.texts[i];
-      t.replace(t.find("@ID@"), 4, gradient_id(i));
+      t.replace(t.find("@ID@"), 4, gradient_id(i, hooks.id_prefix));
       o += t;
     }
     o += "</defs>\n";
