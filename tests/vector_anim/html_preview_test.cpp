@@ -73,8 +73,8 @@ TEST(html_preview, rejects_an_overlay_for_another_frame_count) {
             std::string::npos);
 }
 
-// The page runs in headless Chromium (its script reads the frame count off the SVG animation) and
-// shows frame 1 of 6 without fetching anything.
+// The page runs in headless Chromium: its script reads the frame count off the SVG animation,
+// shows the frame counter and draws the overlay.
 TEST(html_preview, runs_in_chromium_and_finds_every_frame) {
   if (test::chromium().empty()) GTEST_SKIP() << "chromium is not installed (scripts/setup.sh installs it)";
   const VectorAnimation a = dancer();
@@ -87,7 +87,8 @@ TEST(html_preview, runs_in_chromium_and_finds_every_frame) {
   ASSERT_EQ(rc, 0);
   const std::string text = core::read_file(dom);
   EXPECT_NE(text.find("data-loaded-frames=\"6\""), std::string::npos) << text.substr(0, 2000);
-  EXPECT_NE(text.find("frame 1 / 6"), std::string::npos);
+  // The page plays while the browser's virtual time runs: any frame of 6 may be showing.
+  EXPECT_TRUE(std::regex_search(text, std::regex("frame [1-6] / 6<"))) << text.substr(0, 2000);
   EXPECT_NE(text.find("class=\"keypoint\""), std::string::npos);  // the overlay was drawn
   if (!HasFailure()) std::filesystem::remove_all(dir);
 }
