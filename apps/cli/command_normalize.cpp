@@ -8,6 +8,7 @@
 
 #include "aniclipart/core/atomic_file.h"
 #include "aniclipart/core/error.h"
+#include "aniclipart/imageio/png.h"
 #include "aniclipart/svg/normalize.h"
 #include "aniclipart/svg/read_svg.h"
 #include "aniclipart/svg/write_svg.h"
@@ -24,6 +25,9 @@ struct NormalizeArgs {
 void run_normalize(const NormalizeArgs& a) {
   if (!(a.options.canvas_size > 0)) throw usage_error("--canvas must be positive");
   if (a.options.min_point_distance < 0) throw usage_error("--min-distance must be >= 0");
+  if (imageio::is_png_file(a.input))
+    throw input_error(a.input, "is a PNG: normalize works on SVG paths only (a bitmap is rigged directly: "
+                               "aniclipart rig in.png -o rig.json)");
   const svg::Scene scene = svg::read_svg_file(a.input);
   const svg::Scene normalized = svg::normalize(scene, a.options);
   core::write_file_atomic(a.output, svg::write_svg(normalized));

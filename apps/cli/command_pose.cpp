@@ -1,6 +1,7 @@
 // `aniclipart pose rig.json --poses poses.json -o out.json`: deforms every layer mesh of a rig to
 // given keypoint targets per frame (ARAP, or the LBS baseline) and writes the deformed vertices;
-// --frames-dir also renders the warped scene of each frame to PNG.
+// --frames-dir also renders the warped scene of each frame to PNG (bitmap rigs: the image carried
+// through the deformed mesh, raster::warp_texture).
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
@@ -20,6 +21,7 @@
 #include "aniclipart/deform/warp_scene.h"
 #include "aniclipart/imageio/png.h"
 #include "aniclipart/raster/render.h"
+#include "aniclipart/rig/bitmap.h"
 #include "aniclipart/rig/rig_json.h"
 #include "aniclipart/svg/read_svg.h"
 #include "commands.h"
@@ -102,6 +104,30 @@ at::Tensor deform_layer(const rig::RigLayer& layer, const at::Tensor& poses, con
   }
 }
 
+void write_frame_png(const at::Tensor& premultiplied, size_t f, const PoseArgs& a) {
+  const at::Tensor rgba = raster::to_straight_rgba8(premultiplied.to(at::kFloat)).contiguous();
+  imageio::ImageRgba8 img;
+  img.width = static_cast<int>(rgba.size(1)), img.height = static_cast<int>(rgba.size(0));
+  const auto* px = rgba.data_ptr<uint8_t>();
+  img.pixels.assign(px, px + rgba.numel());
+  char name[32];
+  std::snprintf(name, sizeof name, "frame_%04zu.png", f);
+  imageio::write_png((std::filesystem::path(a.frames_dir) / name).string(), img);
+}
+
+// A bitmap rig's image carried through the deformed mesh of each frame, DIR/frame_0000.png, …
+void render_bitmap_frames(const rig::Rig& r, const at::Tensor& vertices, const PoseArgs& a) {
+  at::Tensor frames;
+  try {
+    frames = rig::render_bitmap_frames(r, vertices);
+  } catch (const Error& e) {
+    if (e.kind() != ErrorKind::Usage) throw;
+    throw input_error(a.rig, e.what());
+  }
+  std::filesystem::create_directories(a.frames_dir);
+  for (int64_t f = 0; f < frames.size(0); ++f) write_frame_png(frames[f], static_cast<size_t>(f), a);
+}
+
 // The rig's bound scene (paints from "scene_svg", contours from "contours") warped per frame and
 // rendered to DIR/frame_0000.png, …
 void render_frames(const rig::Rig& r, const std::string& rig_text, const std::vector<at::Tensor>& layer_vertices,
@@ -148,16 +174,8 @@ void render_frames(const rig::Rig& r, const std::string& rig_text, const std::ve
   const std::vector<svg::Scene> frames = deform::warp_scene(scene, pts);
   std::filesystem::create_directories(a.frames_dir);
   const int w = static_cast<int>(std::lround(r.width)), h = static_cast<int>(std::lround(r.height));
-  for (size_t f = 0; f < frames.size(); ++f) {
-    const at::Tensor rgba = raster::to_straight_rgba8(raster::render_scene(frames[f], raster::fit_options(frames[f], w, h)));
-    imageio::ImageRgba8 img;
-    img.width = static_cast<int>(rgba.size(1)), img.height = static_cast<int>(rgba.size(0));
-    const auto* px = rgba.contiguous().data_ptr<uint8_t>();
-    img.pixels.assign(px, px + rgba.numel());
-    char name[32];
-    std::snprintf(name, sizeof name, "frame_%04zu.png", f);
-    imageio::write_png((std::filesystem::path(a.frames_dir) / name).string(), img);
-  }
+  for (size_t f = 0; f < frames.size(); ++f)
+    write_frame_png(raster::render_scene(frames[f], raster::fit_options(frames[f], w, h)), f, a);
 }
 
 void run_pose(const PoseArgs& a) {
@@ -181,7 +199,12 @@ void run_pose(const PoseArgs& a) {
     }
     out_layers.push_back({{"name", r.layers[l].name}, {"vertices", std::move(frames)}});
   }
-  if (!a.frames_dir.empty()) render_frames(r, rig_text, layer_vertices, a);
+  if (!a.frames_dir.empty()) {
+    if (rig::is_bitmap_rig(r))
+      render_bitmap_frames(r, layer_vertices.at(0), a);
+    else
+      render_frames(r, rig_text, layer_vertices, a);
+  }
   json out;
   out["method"] = a.method;
   out["handle_weight"] = a.handle_weight;

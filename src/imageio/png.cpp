@@ -4,6 +4,7 @@
 
 #include <csetjmp>
 #include <cstring>
+#include <fstream>
 
 #include "aniclipart/core/atomic_file.h"
 #include "aniclipart/core/error.h"
@@ -58,8 +59,15 @@ std::string encode_png(const ImageRgba8& image) {
 
 void write_png(const std::string& path, const ImageRgba8& image) { core::write_file_atomic(path, encode_png(image)); }
 
-ImageRgba8 read_png(const std::string& path) {
-  const std::string bytes = core::read_file(path);
+ImageRgba8 read_png(const std::string& path) { return decode_png(core::read_file(path), path); }
+
+bool is_png_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  char sig[8];
+  return in.read(sig, 8) && png_sig_cmp(reinterpret_cast<png_const_bytep>(sig), 0, 8) == 0;
+}
+
+ImageRgba8 decode_png(const std::string& bytes, const std::string& path) {
   if (bytes.size() < 8 || png_sig_cmp(reinterpret_cast<png_const_bytep>(bytes.data()), 0, 8) != 0)
     throw input_error(path, "not a PNG file");
   png_structp png = png_create_read_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);

@@ -137,6 +137,89 @@ std::vector<OutlinePolygon> grown_outline(const Mask& silhouette, const std::vec
   throw input_error(source, "could not grow a simple outline around every path point (self-touching outline?)");
 }
 
+// Validates given keypoints and bones: finite, no duplicates, bones between distinct keypoints.
+void check_given_keypoints(const KeypointInput& given, const std::string& source) {
+  const int k = static_cast<int>(given.keypoints.size());
+  for (int i = 0; i < k; ++i) {
+    const svg::Vec2 p = given.keypoints[i];
+    if (!std::isfinite(p.x) || !std::isfinite(p.y))
+      throw input_error(source, str_cat("keypoint ", i, " is not a finite point"));
+    for (int j = 0; j < i; ++j)
+      if (svg::length(p - given.keypoints[j]) < 1e-6)
+        throw input_error(source, str_cat("keypoints ", j, " and ", i, " are duplicates at (", p.x, ", ", p.y, ")"));
+  }
+  for (const auto& b : given.bones)
+    if (b[0] < 0 || b[1] < 0 || b[0] >= k || b[1] >= k || b[0] == b[1])
+      throw input_error(source, str_cat("bone (", b[0], ", ", b[1], ") is not a pair of distinct keypoint indices in [0, ",
+                                        k, ")"));
+}
+
+// Outline (grown around `contours` and the handles, parts with fewer than two handles bridged or
+// given their own axis handles) and quality mesh of one layer with its handles as vertices.
+// Appends automatic extra handles to rig.keypoints / rig.bones / layer.keypoint_indices.
+void mesh_layer(const Mask& mask, const std::vector<svg::Contour>& contours, std::vector<svg::Vec2>& handles,
+                bool given, const std::string& where, const RigOptions& o, const std::string& source, Rig& rig,
+                RigLayer& layer) {
+  // Mesh parts holding fewer than two handles are tied to the nearest part that holds two or more
+  // by a bridge (ARAP's similarity step needs two handles per connected part).
+  std::vector<svg::Contour> bridges;
+  std::vector<OutlinePolygon> outlines;
+  for (int round = 0;; ++round) {
+    outlines = grown_outline(mask, contours, bridges, handles, o, source);
+    std::vector<int> lacking, rich;
+    for (size_t pi = 0; pi < outlines.size(); ++pi) {
+      int inside = 0;
+      for (const auto& h : handles) inside += point_in_outline(outlines[pi], h);
+      (inside >= 2 ? rich : lacking).push_back(static_cast<int>(pi));
+    }
+    if (lacking.empty()) break;
+    if (round >= 3 || rich.empty()) {
+      if (!given) {
+        // Nothing to tie to: give each part its own axis handles.
+        KeypointInput extra{handles, {}};
+        for (int pi : lacking) append_axis(outlines[pi], extra);
+        const int base = static_cast<int>(rig.keypoints.size()) - static_cast<int>(handles.size());
+        for (size_t i = handles.size(); i < extra.keypoints.size(); ++i) {
+          layer.keypoint_indices.push_back(static_cast<int>(rig.keypoints.size()));
+          rig.keypoints.push_back(extra.keypoints[i]);
+        }
+        for (const auto& b : extra.bones) rig.bones.push_back({b[0] + base, b[1] + base});
+        handles = extra.keypoints;
+      } else {
+        for (int pi : lacking)
+          rig.warnings.push_back(where + str_cat("mesh part ", pi, " holds fewer than two keypoints; it cannot be posed rigidly"));
+      }
+      break;
+    }
+    for (int pi : lacking) {
+      double best = std::numeric_limits<double>::infinity();
+      svg::Vec2 pa, pb;
+      for (const auto& u : outlines[pi].outer)
+        for (int ri : rich)
+          for (const auto& v : outlines[ri].outer)
+            if (svg::length(u - v) < best) best = svg::length(u - v), pa = u, pb = v;
+      svg::Contour bridge;
+      bridge.points = {pa, pa + (1.0 / 3) * (pb - pa), pa + (2.0 / 3) * (pb - pa), pb};
+      bridges.push_back(bridge);
+    }
+    rig.warnings.push_back(where + str_cat(lacking.size(), " mesh part(s) with fewer than two keypoints tied to a neighbour"));
+  }
+  TriangulateOptions to;
+  to.min_angle = o.min_angle;
+  to.max_area = o.max_area;
+  try {
+    layer.mesh = triangulate_outlines(outlines, handles, to, &layer.keypoint_vertices);
+  } catch (const Error& e) {
+    throw input_error(source, where + e.what());
+  }
+  double worst = 180;
+  for (int t = 0; t < static_cast<int>(layer.mesh.triangles.size()); ++t)
+    worst = std::min(worst, triangle_min_angle(layer.mesh, t));
+  if (worst < o.min_angle - 1e-6)
+    rig.warnings.push_back(where + str_cat("smallest mesh angle is ", worst, "°, below the requested ", o.min_angle,
+                                           "° (CGAL's refinement guarantees up to 20.7°)"));
+}
+
 }  // namespace
 
 std::vector<svg::Vec2> contour_points(const std::vector<svg::Contour>& contours) {
@@ -249,19 +332,7 @@ Rig rig_scene(const svg::Scene& scene, const RigOptions& o, const KeypointInput*
   rig.automatic = given == nullptr;
   rig.subdivided = o.subdivide;
   if (given) {
-    const int k = static_cast<int>(given->keypoints.size());
-    for (int i = 0; i < k; ++i) {
-      const svg::Vec2 p = given->keypoints[i];
-      if (!std::isfinite(p.x) || !std::isfinite(p.y))
-        throw input_error(source, str_cat("keypoint ", i, " is not a finite point"));
-      for (int j = 0; j < i; ++j)
-        if (svg::length(p - given->keypoints[j]) < 1e-6)
-          throw input_error(source, str_cat("keypoints ", j, " and ", i, " are duplicates at (", p.x, ", ", p.y, ")"));
-    }
-    for (const auto& b : given->bones)
-      if (b[0] < 0 || b[1] < 0 || b[0] >= k || b[1] >= k || b[0] == b[1])
-        throw input_error(source, str_cat("bone (", b[0], ", ", b[1], ") is not a pair of distinct keypoint indices in [0, ",
-                                          k, ")"));
+    check_given_keypoints(*given, source);
     rig.keypoints = given->keypoints;
     rig.bones = given->bones;
   }
@@ -308,64 +379,7 @@ Rig rig_scene(const svg::Scene& scene, const RigOptions& o, const KeypointInput*
     }
     std::vector<svg::Contour> contours;
     for (int p : spec.paths) contours.insert(contours.end(), scene.paths[p].contours.begin(), scene.paths[p].contours.end());
-    // Mesh parts holding fewer than two handles are tied to the nearest part that holds two or more
-    // by a bridge (ARAP's similarity step needs two handles per connected part).
-    std::vector<svg::Contour> bridges;
-    std::vector<OutlinePolygon> outlines;
-    for (int round = 0;; ++round) {
-      outlines = grown_outline(mask, contours, bridges, handles, o, source);
-      std::vector<int> lacking, rich;
-      for (size_t pi = 0; pi < outlines.size(); ++pi) {
-        int inside = 0;
-        for (const auto& h : handles) inside += point_in_outline(outlines[pi], h);
-        (inside >= 2 ? rich : lacking).push_back(static_cast<int>(pi));
-      }
-      if (lacking.empty()) break;
-      if (round >= 3 || rich.empty()) {
-        if (!given) {
-          // Nothing to tie to: give each part its own axis handles.
-          KeypointInput extra{handles, {}};
-          for (int pi : lacking) append_axis(outlines[pi], extra);
-          const int base = static_cast<int>(rig.keypoints.size()) - static_cast<int>(handles.size());
-          for (size_t i = handles.size(); i < extra.keypoints.size(); ++i) {
-            layer.keypoint_indices.push_back(static_cast<int>(rig.keypoints.size()));
-            rig.keypoints.push_back(extra.keypoints[i]);
-          }
-          for (const auto& b : extra.bones) rig.bones.push_back({b[0] + base, b[1] + base});
-          handles = extra.keypoints;
-        } else {
-          for (int pi : lacking)
-            rig.warnings.push_back(where + str_cat("mesh part ", pi, " holds fewer than two keypoints; it cannot be posed rigidly"));
-        }
-        break;
-      }
-      for (int pi : lacking) {
-        double best = std::numeric_limits<double>::infinity();
-        svg::Vec2 pa, pb;
-        for (const auto& u : outlines[pi].outer)
-          for (int ri : rich)
-            for (const auto& v : outlines[ri].outer)
-              if (svg::length(u - v) < best) best = svg::length(u - v), pa = u, pb = v;
-        svg::Contour bridge;
-        bridge.points = {pa, pa + (1.0 / 3) * (pb - pa), pa + (2.0 / 3) * (pb - pa), pb};
-        bridges.push_back(bridge);
-      }
-      rig.warnings.push_back(where + str_cat(lacking.size(), " mesh part(s) with fewer than two keypoints tied to a neighbour"));
-    }
-    TriangulateOptions to;
-    to.min_angle = o.min_angle;
-    to.max_area = o.max_area;
-    try {
-      layer.mesh = triangulate_outlines(outlines, handles, to, &layer.keypoint_vertices);
-    } catch (const Error& e) {
-      throw input_error(source, where + e.what());
-    }
-    double worst = 180;
-    for (int t = 0; t < static_cast<int>(layer.mesh.triangles.size()); ++t)
-      worst = std::min(worst, triangle_min_angle(layer.mesh, t));
-    if (worst < o.min_angle - 1e-6)
-      rig.warnings.push_back(where + str_cat("smallest mesh angle is ", worst, "°, below the requested ", o.min_angle,
-                                             "° (CGAL's refinement guarantees up to 20.7°)"));
+    mesh_layer(mask, contours, handles, given != nullptr, where, o, source, rig, layer);
     if (o.subdivide) contours = subdivide_at_mesh_edges(contours, layer.mesh);
     const std::vector<svg::Vec2> pts = contour_points(contours);
     const auto binds = bind_points(layer.mesh, pts, static_cast<int>(li));
@@ -391,6 +405,84 @@ Rig rig_scene(const svg::Scene& scene, const RigOptions& o, const KeypointInput*
     }
     rig.bindings.insert(rig.bindings.end(), path_bindings[p].begin(), path_bindings[p].end());
   }
+  return rig;
+}
+
+}  // namespace aniclipart::rig
+
+namespace aniclipart::rig {
+
+Rig rig_bitmap(const imageio::ImageRgba8& image, const RigOptions& o, const KeypointInput* given,
+               const std::string& source) {
+  ANICLIPART_CHECK(o.rho >= 0 && o.rho < 10, "rho must be in [0, 10), got ", o.rho);
+  ANICLIPART_CHECK(o.raster_scale >= 0.5 && o.raster_scale <= 8, "raster scale must be in [0.5, 8], got ",
+                   o.raster_scale);
+  ANICLIPART_CHECK(o.bitmap_canvas >= 16 && o.bitmap_canvas <= 4096, "bitmap canvas must be in [16, 4096], got ",
+                   o.bitmap_canvas);
+  ANICLIPART_CHECK(o.alpha_threshold >= 0 && o.alpha_threshold < 1, "alpha threshold must be in [0, 1)");
+  if (image.width <= 0 || image.height <= 0 ||
+      image.pixels.size() != static_cast<size_t>(image.width) * image.height * 4)
+    throw input_error(source, "the image is empty");
+  bool any_transparent = false, any_foreground = false;
+  const double thr = 255 * o.alpha_threshold;
+  for (size_t i = 3; i < image.pixels.size(); i += 4) {
+    any_transparent = any_transparent || image.pixels[i] < 255;
+    any_foreground = any_foreground || image.pixels[i] > thr;
+  }
+  if (!any_transparent)
+    throw input_error(source, "the PNG has no transparency (every pixel is opaque): a bitmap is rigged from its alpha "
+                              "channel, so it needs a transparent background");
+  if (!any_foreground)
+    throw input_error(source, str_cat("the PNG is fully transparent: no pixel has alpha above ",
+                                      100 * o.alpha_threshold, " %, nothing to rig"));
+  Rig rig;
+  rig.source_kind = SourceKind::Png;
+  const double n = o.bitmap_canvas;
+  rig.width = rig.height = n;
+  // Canvas point c = s · (t − size / 2) + n / 2 for image point t, s = n / max(W, H) (frame_to_canvas).
+  const double s = n / std::max(image.width, image.height);
+  rig.bitmap.image = image;
+  rig.bitmap.texture_scale = 1 / s;
+  rig.bitmap.texture_offset_x = image.width / 2.0 - n / (2 * s);
+  rig.bitmap.texture_offset_y = image.height / 2.0 - n / (2 * s);
+  rig.min_angle = o.min_angle;
+  rig.max_area = o.max_area;
+  rig.automatic = given == nullptr;
+  rig.subdivided = false;
+  SilhouetteOptions so;
+  so.scale = o.raster_scale;
+  so.threshold = o.alpha_threshold;
+  const Mask mask = alpha_silhouette(image, rig.bitmap.texture_scale, rig.bitmap.texture_offset_x,
+                                     rig.bitmap.texture_offset_y, n, n, so);
+  if (mask_empty(mask))
+    throw input_error(source, "the silhouette is empty at the canvas resolution (the opaque part is thinner than half a "
+                              "canvas pixel)");
+  RigLayer layer;
+  layer.name = "all";
+  if (given) {
+    check_given_keypoints(*given, source);
+    rig.keypoints = given->keypoints;
+    rig.bones = given->bones;
+  } else {
+    const KeypointInput kp = keypoints_from_mask(mask, o);
+    if (kp.keypoints.empty()) throw input_error(source, "no keypoint could be placed in the silhouette");
+    rig.keypoints = kp.keypoints;
+    rig.bones = kp.bones;
+  }
+  std::vector<svg::Vec2> handles;
+  for (size_t i = 0; i < rig.keypoints.size(); ++i) {
+    const svg::Vec2 p = rig.keypoints[i];
+    if (given) {
+      const double d = distance_to_foreground(mask, p);
+      if (d > o.keypoint_tolerance)
+        throw input_error(source, str_cat("keypoint ", i, " at (", p.x, ", ", p.y, ") lies ", d,
+                                          " px outside the shape (tolerance ", o.keypoint_tolerance, " px)"));
+    }
+    layer.keypoint_indices.push_back(static_cast<int>(i));
+    handles.push_back(p);
+  }
+  mesh_layer(mask, {}, handles, given != nullptr, "", o, source, rig, layer);
+  rig.layers.push_back(std::move(layer));
   return rig;
 }
 

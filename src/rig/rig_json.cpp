@@ -3,8 +3,13 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+
 #include "aniclipart/core/atomic_file.h"
 #include "aniclipart/core/error.h"
+#include "aniclipart/imageio/png.h"
 
 namespace aniclipart::rig {
 
@@ -50,6 +55,51 @@ const json& need(const json& j, const char* key, const std::string& file) {
   return j[key];
 }
 
+constexpr char kBase64[] = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+
+std::string base64_encode(const std::string& bytes) {
+  std::string out;
+  out.reserve((bytes.size() + 2) / 3 * 4);
+  for (size_t i = 0; i < bytes.size(); i += 3) {
+    const size_t n = std::min<size_t>(3, bytes.size() - i);
+    uint32_t v = 0;
+    for (size_t k = 0; k < 3; ++k) v = (v << 8) | (k < n ? static_cast<uint8_t>(bytes[i + k]) : 0u);
+    for (size_t k = 0; k < 4; ++k) out.push_back(k <= n ? kBase64[(v >> (18 - 6 * k)) & 63] : '=');
+  }
+  return out;
+}
+
+// Strict RFC 4648 base64 (no line breaks); throws input_error on anything else.
+std::string base64_decode(const std::string& text, const std::string& file) {
+  auto value = [](char c) -> int {
+    if (c >= 'A' && c <= 'Z') return c - 'A';
+    if (c >= 'a' && c <= 'z') return c - 'a' + 26;
+    if (c >= '0' && c <= '9') return c - '0' + 52;
+    return c == '+' ? 62 : c == '/' ? 63 : -1;
+  };
+  if (text.size() % 4 != 0) throw input_error(file, "\"source\".\"png_base64\" is not base64 (length not a multiple of 4)");
+  std::string out;
+  out.reserve(text.size() / 4 * 3);
+  for (size_t i = 0; i < text.size(); i += 4) {
+    uint32_t v = 0;
+    int pad = 0;
+    for (size_t k = 0; k < 4; ++k) {
+      const char c = text[i + k];
+      const bool last_group = i + 4 == text.size();
+      if (c == '=' && last_group && k >= 2 && (k == 3 || text[i + 3] == '=')) {
+        ++pad;
+        v <<= 6;
+        continue;
+      }
+      const int d = value(c);
+      if (d < 0 || pad > 0) throw input_error(file, "\"source\".\"png_base64\" is not base64");
+      v = (v << 6) | static_cast<uint32_t>(d);
+    }
+    for (int k = 0; k < 3 - pad; ++k) out.push_back(static_cast<char>((v >> (16 - 8 * k)) & 0xff));
+  }
+  return out;
+}
+
 }  // namespace
 
 std::string rig_to_json(const Rig& rig, const std::string& normalized_svg) {
@@ -92,6 +142,15 @@ std::string rig_to_json(const Rig& rig, const std::string& normalized_svg) {
   j["bindings"] = binds;
   j["warnings"] = rig.warnings;
   if (!normalized_svg.empty()) j["scene_svg"] = normalized_svg;
+  if (is_bitmap_rig(rig)) {
+    const BitmapSource& b = rig.bitmap;
+    j["source"] = {{"kind", "png"},
+                   {"width", b.image.width},
+                   {"height", b.image.height},
+                   {"texture_scale", b.texture_scale},
+                   {"texture_offset", {b.texture_offset_x, b.texture_offset_y}},
+                   {"png_base64", base64_encode(imageio::encode_png(b.image))}};
+  }
   return j.dump() + "\n";
 }
 
@@ -142,6 +201,29 @@ Rig rig_from_json(const std::string& text, const std::string& file) {
       r.bindings.push_back(pb);
     }
     if (j.contains("warnings")) r.warnings = j["warnings"].get<std::vector<std::string>>();
+    if (j.contains("source")) {
+      const json& src = j["source"];
+      const std::string kind = need(src, "kind", file).get<std::string>();
+      if (kind == "png") {
+        r.source_kind = SourceKind::Png;
+        const json& off = need(src, "texture_offset", file);
+        if (!off.is_array() || off.size() != 2) throw input_error(file, "\"source\".\"texture_offset\" must be [x, y]");
+        r.bitmap.texture_scale = need(src, "texture_scale", file).get<double>();
+        r.bitmap.texture_offset_x = off[0].get<double>();
+        r.bitmap.texture_offset_y = off[1].get<double>();
+        r.bitmap.image = imageio::decode_png(base64_decode(need(src, "png_base64", file).get<std::string>(), file),
+                                             file + " (source.png_base64)");
+        if (src.contains("width") && src.contains("height") &&
+            (src["width"].get<int>() != r.bitmap.image.width || src["height"].get<int>() != r.bitmap.image.height))
+          throw input_error(file, "\"source\" width/height do not match its PNG");
+        if (!(r.bitmap.texture_scale > 0) || !std::isfinite(r.bitmap.texture_scale) ||
+            !std::isfinite(r.bitmap.texture_offset_x) || !std::isfinite(r.bitmap.texture_offset_y))
+          throw input_error(file, "\"source\" texture_scale must be positive and texture_offset finite");
+        if (r.layers.size() != 1) throw input_error(file, str_cat("a bitmap rig has one layer, this one has ", r.layers.size()));
+      } else if (kind != "svg") {
+        throw input_error(file, str_cat("\"source\".\"kind\" must be \"svg\" or \"png\", got \"", kind, "\""));
+      }
+    }
   } catch (const json::exception& e) {
     throw input_error(file, str_cat("malformed rig: ", e.what()));
   }

@@ -108,6 +108,43 @@ Mask render_silhouette(const svg::Scene& scene, const std::vector<int>& paths, c
   return mask;
 }
 
+Mask alpha_silhouette(const imageio::ImageRgba8& image, double texture_scale, double texture_offset_x,
+                      double texture_offset_y, double canvas_width, double canvas_height,
+                      const SilhouetteOptions& options) {
+  ANICLIPART_CHECK(options.scale > 0 && std::isfinite(options.scale), "scale must be positive, got ", options.scale);
+  ANICLIPART_CHECK(canvas_width > 0 && canvas_height > 0, "canvas size must be positive");
+  ANICLIPART_CHECK(texture_scale > 0 && std::isfinite(texture_scale), "texture scale must be positive");
+  ANICLIPART_CHECK(image.width > 0 && image.height > 0 &&
+                       image.pixels.size() == static_cast<size_t>(image.width) * image.height * 4,
+                   "image must be width·height·4 bytes with a positive size");
+  const double x0 = -options.margin, y0 = -options.margin;
+  const double x1 = canvas_width + options.margin, y1 = canvas_height + options.margin;
+  Mask mask;
+  mask.scale = std::min(options.scale, 4096.0 / std::max(x1 - x0, y1 - y0));
+  mask.offset_x = std::round(-x0 * mask.scale);
+  mask.offset_y = std::round(-y0 * mask.scale);
+  mask.width = static_cast<int>(std::ceil((x1 - x0) * mask.scale)) + 1;
+  mask.height = static_cast<int>(std::ceil((y1 - y0) * mask.scale)) + 1;
+  mask.pixels.assign(static_cast<size_t>(mask.width) * mask.height, 0);
+  auto alpha = [&](int64_t x, int64_t y) -> double {
+    if (x < 0 || y < 0 || x >= image.width || y >= image.height) return 0.0;
+    return image.pixels[(static_cast<size_t>(y) * image.width + x) * 4 + 3] / 255.0;
+  };
+  // One-pixel empty frame (as render_silhouette keeps) so contours never run along the border.
+  for (int row = 1; row + 1 < mask.height; ++row)
+    for (int col = 1; col + 1 < mask.width; ++col) {
+      const svg::Vec2 c = mask.to_canvas(col + 0.5, row + 0.5);
+      const double sx = c.x * texture_scale + texture_offset_x - 0.5, sy = c.y * texture_scale + texture_offset_y - 0.5;
+      if (!(sx > -1 && sy > -1 && sx < image.width && sy < image.height)) continue;
+      const double fx0 = std::floor(sx), fy0 = std::floor(sy), fx = sx - fx0, fy = sy - fy0;
+      const auto ix = static_cast<int64_t>(fx0), iy = static_cast<int64_t>(fy0);
+      const double a = (1 - fy) * ((1 - fx) * alpha(ix, iy) + fx * alpha(ix + 1, iy)) +
+                       fy * ((1 - fx) * alpha(ix, iy + 1) + fx * alpha(ix + 1, iy + 1));
+      if (a > options.threshold) mask.pixels[static_cast<size_t>(row) * mask.width + col] = 255;
+    }
+  return mask;
+}
+
 std::vector<OutlinePolygon> trace_outlines(const Mask& mask, double epsilon, double min_region_area,
                                            double min_hole_area) {
   std::vector<std::vector<cv::Point>> contours;

@@ -1,7 +1,7 @@
 set(_rig_test_sources rig_test.cpp geometry_test.cpp keypoint_files_test.cpp)
 set(_rig_test_svg)
 if(TARGET aniclipart::svg)
-  list(APPEND _rig_test_sources official_formats_test.cpp corpus_test.cpp)
+  list(APPEND _rig_test_sources official_formats_test.cpp corpus_test.cpp bitmap_test.cpp)
   set(_rig_test_svg aniclipart::svg)
 endif()
 aniclipart_add_test(rig_tests
@@ -21,4 +21,19 @@ if(TARGET aniclipart::svg AND TARGET aniclipart::imageio)
     SOURCES cli_rig_test.cpp ${PROJECT_SOURCE_DIR}/apps/cli/command_rig.cpp
     DEPS aniclipart::rig aniclipart::svg aniclipart::imageio CLI11::CLI11 nlohmann_json::nlohmann_json)
   target_include_directories(rig_cli_tests PRIVATE ${PROJECT_SOURCE_DIR}/apps/cli)
+endif()
+if(TARGET aniclipart::svg AND TARGET aniclipart::deform)
+  # The bitmap route against the vector route (rig → ARAP → warp_texture vs warp_scene → render).
+  aniclipart_add_test(rig_bitmap_tests
+    SOURCES bitmap_pipeline_test.cpp
+    DEPS aniclipart::rig aniclipart::svg aniclipart::deform)
+  if(TARGET aniclipart::imageio)
+    # rig / pose / normalize on PNG input, driven through CLI11 (per-test scratch folders).
+    aniclipart_add_test(rig_bitmap_cli_tests
+      SOURCES cli_bitmap_test.cpp ${PROJECT_SOURCE_DIR}/apps/cli/command_rig.cpp
+              ${PROJECT_SOURCE_DIR}/apps/cli/command_pose.cpp ${PROJECT_SOURCE_DIR}/apps/cli/command_normalize.cpp
+      DEPS aniclipart::rig aniclipart::svg aniclipart::deform aniclipart::raster aniclipart::imageio CLI11::CLI11
+           nlohmann_json::nlohmann_json)
+    target_include_directories(rig_bitmap_cli_tests PRIVATE ${PROJECT_SOURCE_DIR}/apps/cli)
+  endif()
 endif()

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "aniclipart/imageio/png.h"
 #include "aniclipart/rig/bind_points.h"
 #include "aniclipart/rig/layers.h"
 #include "aniclipart/rig/triangulate.h"
@@ -22,7 +23,20 @@ struct RigLayer {
   Mesh mesh;
 };
 
+/// What a rig was made from: an SVG (paths bound to the mesh) or a PNG (a texture carried by the mesh).
+enum class SourceKind { Svg, Png };
+
+/// A bitmap rig's source image at full resolution and where it lies on the canvas.
+struct BitmapSource {
+  imageio::ImageRgba8 image;     ///< straight RGBA8, the PNG as read (the warp's texture)
+  double texture_scale = 1;      ///< texture pixels per canvas pixel
+  double texture_offset_x = 0;   ///< texture pixel coordinates of the canvas origin:
+  double texture_offset_y = 0;   ///< texture point = canvas point · texture_scale + offset
+};
+
 struct Rig {
+  SourceKind source_kind = SourceKind::Svg;     ///< Png: `bitmap` holds the image; no contours/bindings
+  BitmapSource bitmap;                          ///< only for source_kind == Png
   double width = 0, height = 0;                 ///< canvas size
   std::vector<svg::Vec2> keypoints;             ///< #K by 2
   std::vector<std::array<int, 2>> bones;        ///< #B by 2
@@ -48,6 +62,8 @@ struct RigOptions {
   double keypoint_tolerance = 3; ///< given keypoints up to this far outside the silhouette are enclosed (px)
   int max_keypoints = 60;        ///< automatic rigs: ρ is raised until K ≤ this
   bool subdivide = false;        ///< split path segments at mesh edges before binding
+  double bitmap_canvas = 256;    ///< bitmap rigs: the square canvas (px) the image's longer side is fitted into
+  double alpha_threshold = 0.5;  ///< bitmap rigs: alpha above this is the silhouette
 };
 
 /// Given keypoints (instead of automatic detection): positions, bones, and optionally layers.
@@ -64,6 +80,24 @@ struct KeypointInput {
 /// keypoints, bad bone indices, bad layers; never returns a rig with an unbound point.
 Rig rig_scene(const svg::Scene& scene, const RigOptions& options, const KeypointInput* keypoints = nullptr,
               const std::vector<LayerSpec>& layers = {}, const std::string& source = "");
+
+/// Rigs a bitmap (straight RGBA8, e.g. imageio::read_png) from its alpha channel. Canvas: a square
+/// of `options.bitmap_canvas` px; the image is scaled uniformly so its longer side fills it and is
+/// centred (as svg::normalize places an SVG; rig::frame_to_canvas maps image pixels the same way),
+/// and kept at full resolution as the texture (Rig::bitmap). Silhouette: alpha > alpha_threshold,
+/// sampled bilinearly at raster_scale × the canvas; then the SVG route's stages: keypoints (given,
+/// in canvas px, or detected), a mesh outline grown by 3 mask px (1.5 canvas px at raster_scale 2)
+/// past the silhouette and traced with ε = mesh_epsilon, so it lies 1–1.5 px outside the 50 %
+/// contour and the texture's transparent border carries the edge when warping; the quality mesh
+/// with the keypoints as vertices. Always one layer ("all", no paths); no contours or bindings.
+/// Throws input_error(source, …) for an empty image, one without transparency (every pixel
+/// opaque: no alpha to take a silhouette from), a fully transparent one, and the keypoint errors
+/// of rig_scene.
+Rig rig_bitmap(const imageio::ImageRgba8& image, const RigOptions& options, const KeypointInput* keypoints = nullptr,
+               const std::string& source = "");
+
+/// True for rigs made from a bitmap (rig_bitmap, or rig.json with "source": {"kind": "png"}).
+inline bool is_bitmap_rig(const Rig& rig) { return rig.source_kind == SourceKind::Png; }
 
 /// Automatic keypoints and bones of the given paths (empty = all), without meshing.
 /// Each silhouette region with a skeleton contributes its collapsed skeleton; regions without one

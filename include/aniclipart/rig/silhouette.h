@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "aniclipart/imageio/png.h"
 #include "aniclipart/rig/outline.h"
 #include "aniclipart/svg/scene.h"
 
@@ -33,6 +34,14 @@ struct SilhouetteOptions {
 /// ones (fill and stroke none) do not. The mask spans the canvas and the bounding box of every path
 /// point of those paths plus `margin`; the scale is lowered if that would exceed 4096 pixels a side.
 Mask render_silhouette(const svg::Scene& scene, const std::vector<int>& paths, const SilhouetteOptions& options);
+
+/// The silhouette of a bitmap: mask pixels whose centre, mapped to the canvas and then to the image
+/// (texture point = canvas point · texture_scale + offset; texel (i, j) centred at (i + ½, j + ½)),
+/// has a bilinearly interpolated alpha above `options.threshold` (outside the image: transparent).
+/// The mask spans the canvas_width × canvas_height canvas plus `options.margin` at `options.scale`.
+Mask alpha_silhouette(const imageio::ImageRgba8& image, double texture_scale, double texture_offset_x,
+                      double texture_offset_y, double canvas_width, double canvas_height,
+                      const SilhouetteOptions& options);
 
 /// Traces the mask's connected regions into outline polygons: outer rings and holes from
 /// findContours(RETR_CCOMP, CHAIN_APPROX_NONE), approxPolyDP with `epsilon` (canvas pixels),
