@@ -14,3 +14,9 @@ foreach(b svg raster models rig deform guidance export animate)
                                                   ANICLIPART_SHARED_DIR="${ANICLIPART_SHARED_DIR}")
   endif()
 endforeach()
+
+# Vector animation export (module vector_anim): animated SVG, Lottie, dotLottie, HTML preview.
+if(TARGET aniclipart_vector_anim)
+  add_executable(bench_vector_anim vector_anim_bench.cpp)
+  target_link_libraries(bench_vector_anim PRIVATE aniclipart_vector_anim aniclipart_svg benchmark::benchmark)
+endif()
