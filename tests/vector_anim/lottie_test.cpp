@@ -189,6 +189,41 @@ TEST(lottie_json, linear_gradient_points_follow_any_affine_exactly) {
   }
 }
 
+TEST(lottie_json, gradient_strokes_and_radial_gradients) {
+  VectorAnimation a = two_squares(2);
+  for (size_t f = 0; f < 2; ++f) {
+    svg::Path& p = a.frames[f].paths[1];
+    p.stroke.kind = svg::Paint::Kind::Gradient;
+    p.stroke.gradient.p1 = {1, 0};
+    p.stroke.gradient.stops = {{0, {1, 0, 0, 1}}, {1, {0, 1, 0, 1}}};
+    p.stroke.gradient.to_canvas = {30, 0, 0, 30, 24.0 + f, 16};
+    p.stroke_style.width = 2;
+    p.fill.kind = svg::Paint::Kind::Gradient;
+    p.fill.gradient.type = svg::Gradient::Type::Radial;
+    p.fill.gradient.center = {0.5, 0.5};
+    p.fill.gradient.focal = {0.6, 0.5};
+    p.fill.gradient.radius = 0.5;
+    p.fill.gradient.stops = {{0, {1, 1, 1, 1}}, {1, {0, 0, 0, 1}}};
+    // A rotation by 90° and scale 30 (a similarity): the circle stays a circle.
+    p.fill.gradient.to_canvas = {0, 30, -30, 0, 54.0 + f, 16};
+  }
+  const json j = json::parse(lottie_json(a));
+  const json& it = j["layers"][0]["shapes"][0]["it"];
+  ASSERT_EQ(it.size(), 4u);
+  EXPECT_EQ(it[1]["ty"], "gs");
+  EXPECT_EQ(it[1]["w"]["k"], 2);
+  EXPECT_EQ(it[1]["t"], 1);
+  EXPECT_EQ(it[1]["s"]["k"][1]["s"], json::array({25, 16}));
+  EXPECT_EQ(it[1]["e"]["k"][1]["s"], json::array({55, 16}));
+  const json& gf = it[2];
+  EXPECT_EQ(gf["ty"], "gf");
+  EXPECT_EQ(gf["t"], 2);
+  // Centre M(0.5, 0.5) = (54 - 15, 16 + 15) in frame 0; radius 15; focal 0.2 r away along M(1, 0) = +y.
+  EXPECT_EQ(gf["s"]["k"][0]["s"], json::array({39, 31}));
+  EXPECT_EQ(gf["e"]["k"][0]["s"], json::array({39, 46}));
+  EXPECT_EQ(gf["h"]["k"], 20);
+}
+
 TEST(lottie_json, background_is_a_solid_layer_at_the_bottom) {
   VectorAnimation a = two_squares(2);
   a.background = svg::Rgba{1, 0.5f, 0, 1};
