@@ -4,6 +4,7 @@
 aniclipart_add_test(vector_anim_tests
   SOURCES
     vector_animation_test.cpp
+    frame_values_test.cpp
     animated_svg_test.cpp
     lottie_test.cpp
     html_preview_test.cpp
