@@ -1,6 +1,7 @@
 // Rasterizer benchmarks: (1) parse + normalize + render at 256² per real clipart file, beside
 // rsvg-convert on the same files; (2) rasterize forward and forward+backward for 24 frames at 256²
-// on a character, the inputs of the peer figures in ../shared/peers/RESULTS.md (DiffVG CPU).
+// on a character, the inputs of the peer figures in ../shared/peers/RESULTS.md (DiffVG CPU);
+// (3) the bitmap route's warp_texture, 24 frames at 256², forward and forward+backward.
 #include <ATen/ATen.h>
 #include <ATen/Parallel.h>
 #include <benchmark/benchmark.h>
@@ -17,6 +18,7 @@
 #include "aniclipart/core/error.h"
 #include "aniclipart/raster/rasterize.h"
 #include "aniclipart/raster/render.h"
+#include "aniclipart/raster/warp_texture.h"
 #include "aniclipart/svg/normalize.h"
 #include "aniclipart/svg/read_svg.h"
 #include "test_paths.h"
@@ -134,6 +136,57 @@ void BM_render_one_frame_256(benchmark::State& state) {
     benchmark::DoNotOptimize(raster::render_scene(c.scene, raster::fit_options(c.scene, 256, 256)));
 }
 BENCHMARK(BM_render_one_frame_256)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+
+// The bitmap route: the dancer rendered to a 512² texture (2× the canvas) warped through a 24 × 24
+// vertex grid mesh (576 vertices, 1,058 triangles, about a bitmap rig's size) jittered per frame.
+struct WarpCase {
+  at::Tensor texture, rest, faces, vertices;
+  raster::WarpTextureOptions options;
+};
+
+WarpCase warp_case(int frames) {
+  WarpCase w;
+  const svg::Scene s = svg::normalize(svg::read_svg_file(character_file(0)), {});
+  w.texture = raster::render_scene(s, raster::fit_options(s, 512, 512));
+  const int n = 24;
+  std::vector<float> v;
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < n; ++i) v.push_back(-2 + 260.0f * i / (n - 1)), v.push_back(-2 + 260.0f * j / (n - 1));
+  std::vector<int64_t> f;
+  for (int j = 0; j + 1 < n; ++j)
+    for (int i = 0; i + 1 < n; ++i) {
+      const int64_t a = j * n + i;
+      f.insert(f.end(), {a, a + 1, a + n + 1, a, a + n + 1, a + n});
+    }
+  w.rest = at::tensor(v, at::kFloat).reshape({n * n, 2});
+  w.faces = at::tensor(f, at::kLong).reshape({-1, 3});
+  at::manual_seed(0);
+  w.vertices = w.rest.unsqueeze(0).repeat({frames, 1, 1}) + 1.5f * at::randn({frames, n * n, 2});
+  w.options.width = w.options.height = 256;
+  w.options.texture_scale = 2;
+  return w;
+}
+
+void BM_warp_texture_forward_24(benchmark::State& state) {
+  WarpCase w = warp_case(24);
+  at::NoGradGuard no_grad;
+  for (auto _ : state) benchmark::DoNotOptimize(raster::warp_texture(w.texture, w.rest, w.faces, w.vertices, w.options));
+  state.counters["triangles"] = static_cast<double>(w.faces.size(0));
+  state.counters["threads"] = at::get_num_threads();
+}
+BENCHMARK(BM_warp_texture_forward_24)->Unit(benchmark::kMillisecond)->MinTime(2.0);
+
+void BM_warp_texture_forward_backward_24(benchmark::State& state) {
+  WarpCase w = warp_case(24);
+  at::Tensor v = w.vertices.clone().set_requires_grad(true);
+  for (auto _ : state) {
+    at::Tensor img = raster::warp_texture(w.texture, w.rest, w.faces, v, w.options);
+    auto g = torch::autograd::grad({img.sum()}, {v});
+    benchmark::DoNotOptimize(g);
+  }
+  state.counters["triangles"] = static_cast<double>(w.faces.size(0));
+}
+BENCHMARK(BM_warp_texture_forward_backward_24)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 
 }  // namespace
 
