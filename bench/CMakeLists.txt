@@ -15,6 +15,18 @@ foreach(b svg raster models rig deform guidance export animate)
   endif()
 endforeach()
 
+# Raster export formats (module video): GIF, WebP, MP4, PNG sequence, sprite sheet of a rendered
+# clipart animation (the test animations of tests/video, which need the svg and raster modules).
+if(TARGET aniclipart_video AND TARGET aniclipart_raster AND TARGET aniclipart_svg)
+  add_executable(bench_video video_bench.cpp)
+  target_link_libraries(bench_video PRIVATE aniclipart_video aniclipart_raster aniclipart_svg aniclipart_imageio
+                                            benchmark::benchmark)
+  target_include_directories(bench_video PRIVATE ${PROJECT_SOURCE_DIR}/tests ${PROJECT_SOURCE_DIR}/tests/video)
+  target_compile_definitions(bench_video PRIVATE ANICLIPART_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                                                 ANICLIPART_SHARED_DIR="${ANICLIPART_SHARED_DIR}"
+                                                 ANICLIPART_VIDEO_TEST_CLIPART=1)
+endif()
+
 # Vector animation export (module vector_anim): animated SVG, Lottie, dotLottie, HTML preview.
 if(TARGET aniclipart_vector_anim)
   add_executable(bench_vector_anim vector_anim_bench.cpp)

@@ -11,7 +11,7 @@
 #include "video_test_frames.h"
 
 using namespace aniclipart;
-using test::clipart_frames;
+using test::synthetic_frames;
 using test::files_in;
 using test::video_scratch;
 
@@ -33,18 +33,19 @@ size_t count_of(const std::string& hay, const std::string& needle) {
 }
 }  // namespace
 
-// Palette error thresholds on the gradient-rich animation (clipart over a drifting 3-channel gradient
-// that covers much of the RGB cube: far more than 256 colours). Per pixel, mean |Δ| per RGB channel
-// ≤ 9/255 in every mode (measured 4.2–8.0; dithering raises it on purpose); between 4×4 block means
-// (what the eye sees), ≤ 3/255 with the default Floyd–Steinberg (measured 1.3–2.2) and ≤ 5/255 in
-// any mode (None: 1.7–3.4, Ordered 2.3–4.0).
+// Palette error thresholds on the gradient-rich animation (an anti-aliased figure over a drifting
+// 3-channel gradient that covers much of the RGB cube: far more than 256 colours). Per pixel, mean
+// |Δ| per RGB channel ≤ 9/255 in every mode (measured 3.5–7.1; dithering raises it on purpose);
+// between 4×4 block means (what the eye sees), ≤ 3/255 with the default Floyd–Steinberg (measured
+// 1.1–2.0) and ≤ 5/255 in any mode (None: 1.4–2.9, Ordered 1.9–3.4). The real-clipart version is
+// in clipart_export_test.cpp.
 constexpr double kGifMeanAbsGradient = 9.0;
 constexpr double kGifBlockErrorDefault = 3.0;
 constexpr double kGifBlockErrorAny = 5.0;
 
 TEST(write_gif, gradient_animation_decodes_with_frame_count_size_timing_and_small_palette_error) {
   const std::string dir = video_scratch("gif_gradient");
-  const auto frames = clipart_frames(16, 128, 96, true);
+  const auto frames = synthetic_frames(16, 128, 96, true);
   video::GifOptions o;  // 8 fps, Floyd–Steinberg, global palette
   video::write_gif(dir + "/a.gif", frames, o);
   const video::DecodedVideo d = video::decode_video(dir + "/a.gif");
@@ -67,7 +68,7 @@ TEST(write_gif, gradient_animation_decodes_with_frame_count_size_timing_and_smal
 
 TEST(write_gif, every_dither_and_palette_mode_stays_within_the_palette_error) {
   const std::string dir = video_scratch("gif_modes");
-  const auto frames = clipart_frames(6, 96, 96, true);
+  const auto frames = synthetic_frames(6, 96, 96, true);
   double block_none = 0, block_fs = 0;
   for (auto dither : {video::Dither::None, video::Dither::Ordered, video::Dither::FloydSteinberg})
     for (auto pal : {video::GifPalette::Global, video::GifPalette::PerFrame}) {
@@ -113,7 +114,7 @@ TEST(write_gif, few_colours_give_an_exact_palette_and_lossless_frames) {
 
 TEST(write_gif, transparency_keeps_a_one_bit_alpha_and_mattes_edges_over_the_background) {
   const std::string dir = video_scratch("gif_alpha");
-  const auto frames = clipart_frames(6, 96, 96, false);
+  const auto frames = synthetic_frames(6, 96, 96, false);
   video::GifOptions o;
   o.transparent = true;
   o.background = {255, 255, 255};

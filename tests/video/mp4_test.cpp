@@ -8,21 +8,21 @@
 #include "video_test_frames.h"
 
 using namespace aniclipart;
-using test::clipart_frames;
+using test::synthetic_frames;
 using test::files_in;
 using test::video_scratch;
 
 // Frame-match thresholds, PSNR on RGB against the input composited over the background (CRF 18,
-// yuv420p: chroma is halved, so the clipart's sharp coloured edges cost most, and these frames are
-// small, so edges are a large share of the pixels): clipart over white ≥ 31 dB (measured worst
-// frame 33.9), clipart over a gradient at 96×64 ≥ 29 dB (measured 30.7–32). A smooth gradient alone
-// comes back at 52 dB even at CRF 0, so the colour conversion itself is not the limit.
+// yuv420p: chroma is halved, so sharp coloured edges cost most, and these frames are small, so
+// edges are a large share of the pixels): the figure over white ≥ 31 dB (measured worst frame 32.3;
+// twemoji 33.9), over a gradient at 96×64 ≥ 29 dB (twemoji: 30.7–32). A smooth gradient alone comes
+// back at 52 dB even at CRF 0, so the colour conversion itself is not the limit.
 constexpr double kMp4MinPsnr = 31;
 constexpr double kMp4MinPsnrGradient = 29;
 
 TEST(write_mp4, h264_yuv420p_decodes_with_frame_count_size_timing_and_psnr) {
   const std::string dir = video_scratch("mp4_basic");
-  const auto frames = clipart_frames(16, 128, 96, false);
+  const auto frames = synthetic_frames(16, 128, 96, false);
   video::Mp4Options o;
   o.fps = 8;
   video::write_mp4(dir + "/a.mp4", frames, o);
@@ -45,7 +45,7 @@ TEST(write_mp4, h264_yuv420p_decodes_with_frame_count_size_timing_and_psnr) {
 
 TEST(write_mp4, twenty_four_fps_has_exact_timestamps_and_gradients_match) {
   const std::string dir = video_scratch("mp4_24");
-  const auto frames = clipart_frames(24, 96, 64, true);
+  const auto frames = synthetic_frames(24, 96, 64, true);
   video::Mp4Options o;
   o.fps = 24;
   video::write_mp4(dir + "/a.mp4", frames, o);
@@ -60,7 +60,7 @@ TEST(write_mp4, twenty_four_fps_has_exact_timestamps_and_gradients_match) {
 
 TEST(write_mp4, odd_sizes_are_padded_right_and_bottom_with_the_background) {
   const std::string dir = video_scratch("mp4_odd");
-  auto frames = clipart_frames(4, 65, 47, false);
+  auto frames = synthetic_frames(4, 65, 47, false);
   video::Mp4Options o;
   o.background = {0, 0, 0};
   video::write_mp4(dir + "/a.mp4", frames, o);

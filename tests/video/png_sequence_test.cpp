@@ -14,7 +14,7 @@ using test::video_scratch;
 
 TEST(write_png_sequence, directory_gets_numbered_frames_that_read_back_exactly) {
   const std::string dir = video_scratch("pngseq_dir");
-  const auto frames = test::clipart_frames(3, 40, 30, false);
+  const auto frames = test::synthetic_frames(3, 40, 30, false);
   const auto paths = video::write_png_sequence(dir + "/frames", frames);
   ASSERT_EQ(paths.size(), 3u);
   EXPECT_EQ(paths[2], dir + "/frames/frame_0002.png");

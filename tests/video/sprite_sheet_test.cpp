@@ -13,7 +13,7 @@ using test::video_scratch;
 
 TEST(write_sprite_sheet, frames_are_placed_row_by_row_and_described_in_json) {
   const std::string dir = video_scratch("sprite");
-  const auto frames = test::clipart_frames(5, 20, 10, false);
+  const auto frames = test::synthetic_frames(5, 20, 10, false);
   video::SpriteSheetOptions o;
   o.columns = 2;
   o.padding = 1;

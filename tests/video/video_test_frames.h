@@ -1,6 +1,7 @@
-// Test animations for the video writers: a real clipart (twemoji fox, else the example dancer)
-// rendered by our rasterizer and moved per frame, over a transparent or a moving gradient background;
-// and flat-colour frames with few colours (exact palettes).
+// Test animations for the video writers: a drawn stand-in (anti-aliased disc, no LibTorch needed) and,
+// where the svg and raster modules are built, a real clipart (twemoji fox, else the example dancer)
+// rendered by our rasterizer, both moved per frame over transparency or a drifting gradient; and
+// flat-colour frames with few colours (exact palettes).
 #pragma once
 
 #include <algorithm>
@@ -22,22 +23,27 @@
 
 namespace aniclipart::test {
 
-/// The clipart file used for test animations (or "" when none is installed).
-inline std::string video_clipart_path() {
-  for (const std::string& p : {npm_clipart_path("@twemoji/svg/1f98a.svg"),
-                               std::string(ANICLIPART_SOURCE_DIR) + "/examples/clipart/dancer.svg"})
-    if (std::filesystem::exists(p)) return p;
-  return "";
+/// Paints a drifting diagonal colour gradient (frame i of n) under a straight-RGBA frame and makes
+/// it opaque: thousands of colours, the hard case for GIF palettes.
+inline void put_over_gradient(imageio::ImageRgba8& f, int i, int n) {
+  const int w = f.width, h = f.height;
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      uint8_t* p = f.pixels.data() + (static_cast<size_t>(y) * w + x) * 4;
+      const double u = static_cast<double>(x) / w, v = static_cast<double>(y) / h;
+      const double bg[3] = {255 * (0.5 + 0.5 * std::sin(2 * M_PI * (u + 0.1 * i / n))), 255 * v,
+                            255 * (0.5 + 0.5 * std::cos(2 * M_PI * (u * v + 0.2 * i / n)))};
+      const double a = p[3] / 255.0;
+      for (int c = 0; c < 3; ++c) p[c] = static_cast<uint8_t>(std::lround(a * p[c] + (1 - a) * bg[c]));
+      p[3] = 255;
+    }
 }
 
-/// `n` frames w×h, straight RGBA: the clipart at 60% of the frame, moving on a small circle and
-/// rocking ±15°. With `gradient`, over an opaque diagonal colour gradient that drifts with time
-/// (many colours); otherwise over transparency (anti-aliased alpha edges).
-inline std::vector<imageio::ImageRgba8> clipart_frames(int n, int w, int h, bool gradient) {
+/// `n` frames w×h, straight RGBA, drawn without the rasterizer: an anti-aliased orange disc with a
+/// blue stripe (4×4 supersampled coverage), moving on a small circle and rocking ±15°. With
+/// `gradient`, over the drifting gradient (opaque); otherwise over transparency.
+inline std::vector<imageio::ImageRgba8> synthetic_frames(int n, int w, int h, bool gradient) {
   std::vector<imageio::ImageRgba8> frames(n);
-#if ANICLIPART_VIDEO_TEST_CLIPART
-  const svg::Scene scene = svg::read_svg_file(video_clipart_path());
-#endif
   for (int i = 0; i < n; ++i) {
     imageio::ImageRgba8& f = frames[i];
     f.width = w;
@@ -45,8 +51,51 @@ inline std::vector<imageio::ImageRgba8> clipart_frames(int n, int w, int h, bool
     f.pixels.assign(static_cast<size_t>(w) * h * 4, 0);
     const double t = 2 * M_PI * i / n;
     const double cx = w / 2.0 + 0.08 * w * std::cos(t), cy = h / 2.0 + 0.08 * h * std::sin(t);
-    const double angle = 15 * M_PI / 180 * std::sin(t);
+    const double angle = 15 * M_PI / 180 * std::sin(t), radius = 0.3 * std::min(w, h);
+    for (int y = 0; y < h; ++y)
+      for (int x = 0; x < w; ++x) {
+        double disc = 0, stripe = 0;
+        for (int sy = 0; sy < 4; ++sy)
+          for (int sx = 0; sx < 4; ++sx) {
+            const double dx = x + (sx + 0.5) / 4 - cx, dy = y + (sy + 0.5) / 4 - cy;
+            if (std::hypot(dx, dy) < radius) {
+              disc += 1.0 / 16;
+              if (std::fabs(dx * std::sin(angle) - dy * std::cos(angle)) < 0.2 * radius) stripe += 1.0 / 16;
+            }
+          }
+        if (disc <= 0) continue;
+        const double s = stripe / disc;  // share of the covered part that is stripe
+        uint8_t* p = f.pixels.data() + (static_cast<size_t>(y) * w + x) * 4;
+        p[0] = static_cast<uint8_t>(std::lround(240 * (1 - s) + 30 * s));
+        p[1] = static_cast<uint8_t>(std::lround(140 * (1 - s) + 60 * s));
+        p[2] = static_cast<uint8_t>(std::lround(40 * (1 - s) + 200 * s));
+        p[3] = static_cast<uint8_t>(std::lround(255 * disc));
+      }
+    if (gradient) put_over_gradient(f, i, n);
+  }
+  return frames;
+}
+
 #if ANICLIPART_VIDEO_TEST_CLIPART
+/// The clipart file used for test animations: twemoji 1f98a (fox), else the example dancer.
+inline std::string video_clipart_path() {
+  for (const std::string& p : {npm_clipart_path("@twemoji/svg/1f98a.svg"),
+                               std::string(ANICLIPART_SOURCE_DIR) + "/examples/clipart/dancer.svg"})
+    if (std::filesystem::exists(p)) return p;
+  return "";
+}
+
+/// Like synthetic_frames, with a real clipart rendered by our rasterizer at 60% of the frame.
+inline std::vector<imageio::ImageRgba8> clipart_frames(int n, int w, int h, bool gradient) {
+  std::vector<imageio::ImageRgba8> frames(n);
+  const svg::Scene scene = svg::read_svg_file(video_clipart_path());
+  for (int i = 0; i < n; ++i) {
+    imageio::ImageRgba8& f = frames[i];
+    f.width = w;
+    f.height = h;
+    const double t = 2 * M_PI * i / n;
+    const double cx = w / 2.0 + 0.08 * w * std::cos(t), cy = h / 2.0 + 0.08 * h * std::sin(t);
+    const double angle = 15 * M_PI / 180 * std::sin(t);
     const double s = 0.6 * std::min(w / scene.width, h / scene.height);
     raster::RenderOptions o;
     o.width = w;
@@ -55,34 +104,12 @@ inline std::vector<imageio::ImageRgba8> clipart_frames(int n, int w, int h, bool
     // scene centre → origin, scale and rotate, → (cx, cy)
     o.view = svg::Affine{ca, sa, -sa, ca, cx, cy} * svg::Affine::translate(-scene.width / 2, -scene.height / 2);
     const at::Tensor img = raster::to_straight_rgba8(raster::render_scene(scene, o)).contiguous();
-    std::copy(img.data_ptr<uint8_t>(), img.data_ptr<uint8_t>() + f.pixels.size(), f.pixels.begin());
-#else
-    // No rasterizer in this build: an anti-aliased disc with a rotating stripe stands in.
-    for (int y = 0; y < h; ++y)
-      for (int x = 0; x < w; ++x) {
-        const double dx = x + 0.5 - cx, dy = y + 0.5 - cy, r = std::hypot(dx, dy);
-        const double a = std::clamp(0.3 * std::min(w, h) - r + 0.5, 0.0, 1.0);
-        const bool stripe = std::fabs(dx * std::sin(angle) - dy * std::cos(angle)) < 0.05 * w;
-        uint8_t* p = f.pixels.data() + (static_cast<size_t>(y) * w + x) * 4;
-        p[0] = stripe ? 30 : 240, p[1] = stripe ? 60 : 140, p[2] = stripe ? 200 : 40;
-        p[3] = static_cast<uint8_t>(std::lround(255 * a));
-      }
-#endif
-    if (gradient) {
-      for (int y = 0; y < h; ++y)
-        for (int x = 0; x < w; ++x) {
-          uint8_t* p = f.pixels.data() + (static_cast<size_t>(y) * w + x) * 4;
-          const double u = static_cast<double>(x) / w, v = static_cast<double>(y) / h;
-          const double bg[3] = {255 * (0.5 + 0.5 * std::sin(2 * M_PI * (u + 0.1 * i / n))), 255 * v,
-                                255 * (0.5 + 0.5 * std::cos(2 * M_PI * (u * v + 0.2 * i / n)))};
-          const double a = p[3] / 255.0;
-          for (int c = 0; c < 3; ++c) p[c] = static_cast<uint8_t>(std::lround(a * p[c] + (1 - a) * bg[c]));
-          p[3] = 255;
-        }
-    }
+    f.pixels.assign(img.data_ptr<uint8_t>(), img.data_ptr<uint8_t>() + static_cast<size_t>(w) * h * 4);
+    if (gradient) put_over_gradient(f, i, n);
   }
   return frames;
 }
+#endif
 
 /// `n` frames w×h of axis-aligned rectangles in 5 flat opaque colours (no anti-aliasing), moving.
 inline std::vector<imageio::ImageRgba8> flat_frames(int n, int w, int h) {

@@ -7,7 +7,7 @@
 #include "video_test_frames.h"
 
 using namespace aniclipart;
-using test::clipart_frames;
+using test::synthetic_frames;
 using test::files_in;
 using test::video_scratch;
 
@@ -29,7 +29,7 @@ size_t visible_differences(const imageio::ImageRgba8& a, const imageio::ImageRgb
 
 TEST(write_webp, lossless_animation_with_alpha_decodes_exactly_with_timing_and_loop) {
   const std::string dir = video_scratch("webp_lossless");
-  const auto frames = clipart_frames(12, 128, 96, false);
+  const auto frames = synthetic_frames(12, 128, 96, false);
   video::WebpOptions o;  // 8 fps, lossless
   o.loop = 0;
   video::write_webp(dir + "/a.webp", frames, o);
@@ -61,11 +61,11 @@ TEST(write_webp, twenty_four_fps_uses_millisecond_timestamps_without_drift) {
   for (int i = 0; i < 24; ++i) EXPECT_NEAR(info.timestamps[i], i / 24.0, 0.0005 + 1e-9) << i;
 }
 
-// Lossy threshold: PSNR ≥ 30 dB on RGB composited over white (quality 80; measured ≈ 38 dB), and
+// Lossy threshold: PSNR ≥ 30 dB on RGB composited over white (quality 80; measured 35.5 dB, twemoji 36.4), and
 // alpha within 2/255 on average (alpha_quality 100 is lossless alpha, blending may round).
 TEST(write_webp, lossy_keeps_alpha_and_is_close) {
   const std::string dir = video_scratch("webp_lossy");
-  const auto frames = clipart_frames(8, 128, 128, false);
+  const auto frames = synthetic_frames(8, 128, 128, false);
   video::WebpOptions o;
   o.lossless = false;
   o.quality = 80;
@@ -82,6 +82,17 @@ TEST(write_webp, lossy_keeps_alpha_and_is_close) {
     EXPECT_GE(psnr, 30) << "frame " << i;
     EXPECT_LE(alpha_err, 2) << "frame " << i;
   }
+}
+
+TEST(write_webp, identical_consecutive_frames_merge_into_one_longer_frame) {
+  // libwebp's behaviour, documented in docs/export.md: the total duration is kept.
+  const std::string dir = video_scratch("webp_hold");
+  const auto a = test::flat_frames(2, 16, 16);
+  video::write_webp(dir + "/h.webp", {a[0], a[0], a[0], a[1]}, {});
+  const auto info = video::probe_video(dir + "/h.webp");
+  ASSERT_EQ(info.frame_count, 2);
+  EXPECT_NEAR(info.durations[0], 0.375, 1e-9);
+  EXPECT_NEAR(info.duration(), 0.5, 1e-9);
 }
 
 TEST(write_webp, bad_requests_and_unwritable_paths_are_errors_that_leave_no_file) {
