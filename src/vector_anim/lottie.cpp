@@ -218,14 +218,13 @@ json paint_style(const VectorAnimation& a, size_t i, bool stroke, const LottieOp
   return st;
 }
 
-double layer_opacity(const svg::Scene& s, const svg::Path& p) {
-  double o = p.opacity;
-  int g = p.opacity_group;
-  for (size_t guard = 0; g >= 0 && g < static_cast<int>(s.opacity_groups.size()) && guard < 10000; ++guard) {
-    o *= s.opacity_groups[static_cast<size_t>(g)].opacity;
-    g = s.opacity_groups[static_cast<size_t>(g)].parent;
-  }
-  return o;
+// The opacity groups enclosing `p`, outermost first.
+std::vector<int> group_chain(const svg::Scene& s, const svg::Path& p) {
+  std::vector<int> chain;
+  for (int g = p.opacity_group; g >= 0 && g < static_cast<int>(s.opacity_groups.size()) && chain.size() < 10000;
+       g = s.opacity_groups[static_cast<size_t>(g)].parent)
+    chain.insert(chain.begin(), g);
+  return chain;
 }
 
 json layer_transform(double sx, double sy, double opacity) {
@@ -247,6 +246,88 @@ std::string hex_color(const svg::Rgba& c) {
   return s;
 }
 
+// Builds the layer lists: one shape layer per path; the paths of an opacity group go into a
+// precomposition whose layer carries the group's opacity (composited as one, as SVG does).
+struct LayerBuilder {
+  const VectorAnimation& a;
+  const LottieOptions& o;
+  double sx, sy;
+  int w, h;
+  double frames;
+  std::vector<std::vector<int>> chains;  // per path: its opacity groups, outermost first
+  json assets;
+
+  // The shape layer of path n with its stroke and/or fill.
+  json path_layer(size_t n, double opacity, bool with_stroke = true, bool with_fill = true) const {
+    const svg::Path& p0 = a.frames[0].paths[n];
+    json items = json::array();
+    for (size_t c = 0; c < p0.contours.size(); ++c) {
+      if (p0.contours[c].points.empty()) continue;
+      const bool drop = drops_last_vertex(a, n, c);
+      std::vector<json> per_frame;
+      per_frame.reserve(a.frames.size());
+      for (const svg::Scene& s : a.frames) per_frame.push_back(bezier(s.paths[n].contours[c], drop, o.decimals));
+      items.push_back(json{{"ty", "sh"}, {"nm", "contour " + std::to_string(c)},
+                           {"ks", animated(per_frame, o.interpolation, true)}});
+    }
+    // Within a group, earlier items are drawn on top: the stroke before the fill.
+    if (with_stroke && p0.stroke.visible()) items.push_back(paint_style(a, n, true, o));
+    if (with_fill && p0.fill.visible()) items.push_back(paint_style(a, n, false, o));
+    items.push_back(group_transform());
+    const std::string name = p0.id.empty() ? "path " + std::to_string(n) : p0.id;
+    json group{{"ty", "gr"}, {"nm", name}, {"np", items.size()}, {"it", std::move(items)}};
+    return json{{"ty", 4}, {"ddd", 0}, {"ind", 0}, {"nm", name}, {"sr", 1},
+                {"ks", layer_transform(sx, sy, opacity)},
+                {"ao", 0}, {"ip", 0}, {"op", frames}, {"st", 0}, {"bm", 0},
+                {"shapes", json::array({std::move(group)})}};
+  }
+
+  // A precomposition asset holding `inner` (top first), and the layer that shows it faded.
+  json precomp(json inner, const std::string& name_hint, double opacity) {
+    const std::string id = "opacity_group_" + std::to_string(assets.size());
+    const std::string name = name_hint.empty() ? id : name_hint;
+    assets.push_back(json{{"id", id}, {"nm", name}, {"layers", std::move(inner)}});
+    return json{{"ty", 0}, {"ddd", 0}, {"ind", 0}, {"nm", name}, {"refId", id}, {"sr", 1},
+                {"ks", layer_transform(1, 1, opacity)},
+                {"ao", 0}, {"w", w}, {"h", h}, {"ip", 0}, {"op", frames}, {"st", 0}, {"bm", 0}};
+  }
+
+  // Layers, top first, for paths [begin, end) that share their first `depth` opacity groups.
+  json layers(size_t begin, size_t end, size_t depth) {
+    std::vector<json> bottom_up;
+    for (size_t i = begin; i < end;) {
+      if (chains[i].size() <= depth) {
+        const svg::Path& p = a.frames[0].paths[i];
+        if (p.opacity < 1 && p.fill.visible() && p.stroke.visible()) {
+          // A shape layer's opacity fades the fill and the stroke one by one (the fill would show
+          // through the stroke); SVG fades the element as one: a precomposition does that. Its
+          // stroke and fill are two layers in it, as rlottie composites only a precomposition of
+          // several layers off-screen (with one, it passes the opacity down to each paint).
+          bottom_up.push_back(
+              precomp(json::array({path_layer(i, 1, true, false), path_layer(i, 1, false, true)}), p.id, p.opacity));
+        } else {
+          bottom_up.push_back(path_layer(i, p.opacity));
+        }
+        ++i;
+        continue;
+      }
+      const int g = chains[i][depth];
+      size_t j = i;
+      while (j < end && chains[j].size() > depth && chains[j][depth] == g) ++j;
+      const svg::OpacityGroup& og = a.frames[0].opacity_groups[static_cast<size_t>(g)];
+      bottom_up.push_back(precomp(layers(i, j, depth + 1), og.id, og.opacity));
+      i = j;
+    }
+    json out = json::array();
+    int ind = 1;
+    for (size_t k = bottom_up.size(); k-- > 0;) {
+      bottom_up[k]["ind"] = ind++;
+      out.push_back(std::move(bottom_up[k]));
+    }
+    return out;
+  }
+};
+
 }  // namespace
 
 std::string lottie_json(const VectorAnimation& a, const LottieOptions& o) {
@@ -266,40 +347,17 @@ std::string lottie_json(const VectorAnimation& a, const LottieOptions& o) {
   root["w"] = w;
   root["h"] = h;
   root["ddd"] = 0;
-  root["assets"] = json::array();
-  json layers = json::array();
-  int ind = 1;
-  // layers[0] is drawn on top: the last path first.
-  for (size_t n = s0.paths.size(); n-- > 0;) {
-    const svg::Path& p0 = s0.paths[n];
-    json items = json::array();
-    for (size_t c = 0; c < p0.contours.size(); ++c) {
-      if (p0.contours[c].points.empty()) continue;
-      const bool drop = drops_last_vertex(a, n, c);
-      std::vector<json> per_frame;
-      per_frame.reserve(a.frames.size());
-      for (const svg::Scene& s : a.frames) per_frame.push_back(bezier(s.paths[n].contours[c], drop, o.decimals));
-      items.push_back(json{{"ty", "sh"}, {"nm", "contour " + std::to_string(c)},
-                           {"ks", animated(per_frame, o.interpolation, true)}});
-    }
-    // Within a group, earlier items are drawn on top: the stroke before the fill.
-    if (p0.stroke.visible()) items.push_back(paint_style(a, n, true, o));
-    if (p0.fill.visible()) items.push_back(paint_style(a, n, false, o));
-    items.push_back(group_transform());
-    const std::string name = p0.id.empty() ? "path " + std::to_string(n) : p0.id;
-    json group{{"ty", "gr"}, {"nm", name}, {"np", items.size()}, {"it", std::move(items)}};
-    json layer{{"ty", 4}, {"ddd", 0}, {"ind", ind++}, {"nm", name}, {"sr", 1},
-               {"ks", layer_transform(sx, sy, layer_opacity(s0, p0))},
-               {"ao", 0}, {"ip", 0}, {"op", frames}, {"st", 0}, {"bm", 0},
-               {"shapes", json::array({std::move(group)})}};
-    layers.push_back(std::move(layer));
-  }
+  LayerBuilder builder{a, o, sx, sy, w, h, frames, {}, json::array()};
+  for (const svg::Path& p : s0.paths) builder.chains.push_back(group_chain(s0, p));
+  json layers = builder.layers(0, s0.paths.size(), 0);
+  int ind = static_cast<int>(layers.size()) + 1;
   if (a.background) {
     layers.push_back(json{{"ty", 1}, {"ddd", 0}, {"ind", ind++}, {"nm", "background"}, {"sr", 1},
                           {"ks", layer_transform(1, 1, a.background->a)},
                           {"ao", 0}, {"sw", w}, {"sh", h}, {"sc", hex_color(*a.background)},
                           {"ip", 0}, {"op", frames}, {"st", 0}, {"bm", 0}});
   }
+  root["assets"] = std::move(builder.assets);
   root["layers"] = std::move(layers);
   return root.dump();
 }

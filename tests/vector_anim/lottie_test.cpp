@@ -128,13 +128,18 @@ TEST(lottie_json, strokes_fill_rule_dashes_and_opacity) {
     p.stroke_style.miter_limit = 7;
     p.stroke_style.dashes = {4, 2, 1};
     p.fill_rule = svg::FillRule::EvenOdd;
-    p.opacity = 0.5f;
     s.opacity_groups.push_back({"g", 0.5f, -1});
     p.opacity_group = 0;
   }
   const json j = json::parse(lottie_json(a));
-  const json& layer = j["layers"][1];
-  EXPECT_EQ(layer["ks"]["o"]["k"], 25);
+  // The opacity group is a precomposition layer with the group's opacity.
+  const json& group = j["layers"][1];
+  EXPECT_EQ(group["ty"], 0);
+  EXPECT_EQ(group["ks"]["o"]["k"], 50);
+  ASSERT_EQ(j["assets"].size(), 1u);
+  EXPECT_EQ(group["refId"], j["assets"][0]["id"]);
+  const json& layer = j["assets"][0]["layers"][0];
+  EXPECT_EQ(layer["ks"]["o"]["k"], 100);
   const json& it = layer["shapes"][0]["it"];
   ASSERT_EQ(it.size(), 4u);  // sh, st, fl, tr: the stroke above the fill
   EXPECT_EQ(it[1]["ty"], "st");
@@ -254,6 +259,41 @@ TEST(lottie_json, rlottie_draws_later_paths_and_strokes_on_top) {
   EXPECT_NEAR(px(40, 16)[2], 0, 0.02);
 }
 
+TEST(lottie_json, opacity_groups_composite_as_one_in_rlottie) {
+  VectorAnimation a = two_squares(2);
+  for (svg::Scene& s : a.frames) {
+    s.opacity_groups.push_back({"fade", 0.5f, -1});
+    for (svg::Path& p : s.paths) p.opacity_group = 0;
+  }
+  const test::RgbImage im = test::render_rlottie(lottie_json(a), 0, 64, 48);
+  const float* px = &im.rgb[3 * (30 * 64 + 30)];
+  // Blue at half opacity over white; red under it does not show through (SVG group opacity).
+  EXPECT_NEAR(px[0], 0.5, 0.02);
+  EXPECT_NEAR(px[1], 0.5, 0.02);
+  EXPECT_NEAR(px[2], 1.0, 0.02);
+  EXPECT_LE(test::mean_abs_diff(test::render_ours(a.frames[0]), im), 1.0 / 255);
+}
+
+TEST(lottie_json, element_opacity_fades_fill_and_stroke_as_one_in_rlottie) {
+  VectorAnimation a = two_squares(1);
+  svg::Path& p = a.frames[0].paths[1];
+  p.stroke.kind = svg::Paint::Kind::Solid;
+  p.stroke.color = {0, 1, 0, 1};
+  p.stroke_style.width = 8;
+  p.opacity = 0.5f;
+  const std::string text = lottie_json(a);
+  const json j = json::parse(text);
+  EXPECT_EQ(j["layers"][0]["ty"], 0);  // a precomposition of the stroke and the fill
+  EXPECT_EQ(j["layers"][0]["ks"]["o"]["k"], 50);
+  EXPECT_EQ(j["assets"][0]["layers"].size(), 2u);
+  const test::RgbImage im = test::render_rlottie(text, 0, 64, 48);
+  const float* px = &im.rgb[3 * (30 * 64 + 26)];  // inside the stroke, over blue's fill and red
+  EXPECT_NEAR(px[0], 0.5, 0.02);  // green at half opacity over red: the fill does not show through
+  EXPECT_NEAR(px[1], 0.5, 0.02);
+  EXPECT_NEAR(px[2], 0.0, 0.02);
+  EXPECT_LE(test::mean_abs_diff(test::render_ours(a.frames[0]), im), 1.0 / 255);
+}
+
 // The acceptance check: rlottie's render of each frame of our Lottie matches our own render of
 // the frame. Threshold: mean absolute RGB difference over white ≤ 3/255 per frame (anti-aliasing,
 // radial gradients under non-similar affines use a circle of the same area; measured ≤ 1.5/255).
@@ -315,7 +355,14 @@ TEST(lottie_json, passes_the_lottie_specification_validator) {
   for (const std::string& file : test::clipart_files())
     for (Interpolation mode : {Interpolation::Hold, Interpolation::Linear}) {
       VectorAnimation a = test::sine_bend_animation(test::load_fitted(file, 128), 6, 12);
-      if (n == 0) a.background = svg::Rgba{1, 1, 1, 1};
+      if (n == 0) {
+        a.background = svg::Rgba{1, 1, 1, 1};
+        for (svg::Scene& s : a.frames) {  // an opacity group: a precomposition
+          s.opacity_groups.push_back({"half", 0.8f, -1});
+          for (size_t i = 0; i < s.paths.size() / 2; ++i)
+            if (s.paths[i].opacity_group < 0) s.paths[i].opacity_group = static_cast<int>(s.opacity_groups.size()) - 1;
+        }
+      }
       LottieOptions o;
       o.interpolation = mode;
       const std::string out = dir + "/anim" + std::to_string(n++) + ".json";

@@ -24,8 +24,10 @@ struct LottieOptions {
 /// stroke (`st`/`gs`: width, caps, joins, miter limit, dashes) above the fill (`fl`/`gf`, fill
 /// rule r: 1 nonzero, 2 even-odd), then the group transform. Gradient start/end points are
 /// keyframed per frame (linear: exact for any affine gradient transform; radial: exact for
-/// similarities, otherwise a circle of the same area). Element and opacity-group opacities
-/// multiply into the layer opacity. Background (if set): a solid layer at the bottom.
+/// similarities, otherwise a circle of the same area). Opacity groups are precompositions
+/// (assets) shown by a precomposition layer with the group's opacity, so that they composite as
+/// one, as in SVG; element opacity is the layer opacity (a precomposition of the stroke layer and
+/// the fill layer when the element has both). Background (if set): a solid layer at the bottom.
 /// Not representable, so approximated: spreadMethod reflect/repeat (Lottie pads), focal radius.
 /// Throws Error(Usage) when validate_animation fails.
 std::string lottie_json(const VectorAnimation& animation, const LottieOptions& options = {});
