@@ -190,19 +190,42 @@ Palette ColorHistogram::palette(int max_colors) const {
 PaletteMapper::PaletteMapper(const Palette& palette) : palette_(palette), cache_(size_t{1} << 16, ~0u) {
   ANICLIPART_CHECK(!palette.colors.empty() && palette.colors.size() <= 256, "palette must have 1..256 colours, got ",
                    palette.colors.size());
+  for (size_t i = 0; i < palette.colors.size(); ++i) by_red_.push_back(static_cast<uint8_t>(i));
+  std::stable_sort(by_red_.begin(), by_red_.end(),
+                   [this](uint8_t a, uint8_t b) { return palette_.colors[a].r < palette_.colors[b].r; });
 }
 
 uint8_t PaletteMapper::nearest(int r, int g, int b) {
   const uint32_t key = (static_cast<uint32_t>(r) << 16) | (static_cast<uint32_t>(g) << 8) | static_cast<uint32_t>(b);
   uint32_t& slot = cache_[(key * 2654435761u) >> 16];
   if ((slot >> 8) == key && slot != ~0u) return static_cast<uint8_t>(slot & 0xff);
-  int best = 0;
-  int best_d = std::numeric_limits<int>::max();
-  for (size_t i = 0; i < palette_.colors.size(); ++i) {
+  // Entries sorted by red: search outwards from r and stop once the red distance alone exceeds
+  // the best squared distance found (ties go to the lower palette index, as a full scan would).
+  const size_t n = by_red_.size();
+  size_t hi = std::lower_bound(by_red_.begin(), by_red_.end(), r,
+                               [this](uint8_t i, int v) { return palette_.colors[i].r < v; }) -
+              by_red_.begin();
+  size_t lo = hi;  // candidates: [0, lo) below, [hi, n) above
+  int best = -1, best_d = std::numeric_limits<int>::max();
+  auto consider = [&](uint8_t i) {
     const Rgb8& c = palette_.colors[i];
     const int dr = r - c.r, dg = g - c.g, db = b - c.b;
     const int d = dr * dr + dg * dg + db * db;
-    if (d < best_d) best_d = d, best = static_cast<int>(i);
+    if (d < best_d || (d == best_d && i < best)) best_d = d, best = i;
+  };
+  while (lo > 0 || hi < n) {
+    bool progressed = false;
+    if (hi < n) {
+      const int dr = palette_.colors[by_red_[hi]].r - r;
+      if (dr * dr <= best_d) consider(by_red_[hi++]), progressed = true;
+      else hi = n;
+    }
+    if (lo > 0) {
+      const int dr = r - palette_.colors[by_red_[lo - 1]].r;
+      if (dr * dr <= best_d) consider(by_red_[--lo]), progressed = true;
+      else lo = 0;
+    }
+    if (!progressed && lo == 0 && hi == n) break;
   }
   slot = (key << 8) | static_cast<uint32_t>(best);
   return static_cast<uint8_t>(best);

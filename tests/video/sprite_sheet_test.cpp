@@ -73,6 +73,9 @@ TEST(write_sprite_sheet, bad_options_and_unwritable_paths_are_errors) {
   EXPECT_THROW(video::write_sprite_sheet(dir + "/s.png", frames, o), Error);
   o.padding = 0;
   EXPECT_THROW(video::write_sprite_sheet(dir + "/s.png", {}, o), Error);
+  o.fps = 0;
+  EXPECT_THROW(video::write_sprite_sheet(dir + "/s.png", frames, o), Error);
+  o.fps = 8;
   EXPECT_TRUE(files_in(dir).empty());
   try {
     video::write_sprite_sheet(dir + "/missing/s.png", frames, o);

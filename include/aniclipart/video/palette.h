@@ -55,12 +55,14 @@ class PaletteMapper {
   explicit PaletteMapper(const Palette& palette);
   std::vector<uint8_t> map(const uint8_t* rgb, const uint8_t* mask, int width, int height, Dither dither,
                            uint8_t masked_index);
-  /// The index of the palette colour nearest to (r, g, b) (squared Euclidean distance in RGB).
+  /// The index of the palette colour nearest to (r, g, b) (squared Euclidean distance in RGB; on a
+  /// tie, the lowest index).
   uint8_t nearest(int r, int g, int b);
 
  private:
   Palette palette_;
   std::vector<uint32_t> cache_;  // direct-mapped: colour << 8 | index, ~0 = empty
+  std::vector<uint8_t> by_red_;  // palette indices sorted by red
 };
 
 }  // namespace aniclipart::video
