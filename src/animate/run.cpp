@@ -1,0 +1,407 @@
+// A run folder: config.json, rig.json, checkpoints, previews, anim.json, exports; resume.
+#include "aniclipart/animate/run.h"
+
+#include <ATen/ATen.h>
+
+#include <atomic>
+#include <csignal>
+#include <cstdlib>
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+
+#include "aniclipart/anim/export_animation.h"
+#include "aniclipart/anim/rigged.h"
+#include "aniclipart/core/atomic_file.h"
+#include "aniclipart/core/error.h"
+#include "aniclipart/core/progress.h"
+#include "aniclipart/guidance/augment.h"
+#include "aniclipart/guidance/video_sds.h"
+#include "aniclipart/guidance/xclip_loss.h"
+#include "aniclipart/models/io/model_resolve.h"
+#include "aniclipart/models/pipeline/text_to_video.h"
+#include "aniclipart/rig/keypoint_files.h"
+#include "aniclipart/rig/layers.h"
+#include "aniclipart/rig/rig.h"
+#include "aniclipart/rig/rig_json.h"
+#include "aniclipart/svg/normalize.h"
+#include "aniclipart/svg/read_svg.h"
+#include "aniclipart/svg/write_svg.h"
+
+namespace fs = std::filesystem;
+
+namespace aniclipart::animate {
+namespace {
+
+constexpr const char* kDefaultRepo = "ali-vilab/text-to-video-ms-1.7b";
+constexpr const char* kLegacyRepo = "damo-vilab/text-to-video-ms-1.7b";
+
+// ---- Ctrl-C: the first SIGINT/SIGTERM sets a flag the loop checks after each step; a second one
+// falls through to the previous handler (temporary-file cleanup, then the default action).
+volatile std::sig_atomic_t g_stop_signal = 0;
+using Handler = void (*)(int);
+Handler g_prev_int = SIG_DFL, g_prev_term = SIG_DFL;
+
+extern "C" void on_stop_signal(int sig) {
+  g_stop_signal = sig;
+  std::signal(SIGINT, g_prev_int);
+  std::signal(SIGTERM, g_prev_term);
+}
+
+struct InterruptGuard {
+  InterruptGuard() {
+    g_stop_signal = 0;
+    g_prev_int = std::signal(SIGINT, on_stop_signal);
+    g_prev_term = std::signal(SIGTERM, on_stop_signal);
+    if (g_prev_int == SIG_ERR) g_prev_int = SIG_DFL;
+    if (g_prev_term == SIG_ERR) g_prev_term = SIG_DFL;
+  }
+  ~InterruptGuard() {
+    std::signal(SIGINT, g_prev_int);
+    std::signal(SIGTERM, g_prev_term);
+  }
+};
+
+std::string join(const fs::path& a, const std::string& b) { return (a / b).string(); }
+
+bool exists_file(const fs::path& p) {
+  std::error_code ec;
+  return fs::is_regular_file(p, ec);
+}
+
+std::string obtain_text() {
+  return str_cat(
+      "How to get the weights: the animate command needs a ModelScope text-to-video pipeline in the diffusers "
+      "layout (model_index.json, tokenizer/, text_encoder/, unet/, vae/, scheduler/), e.g. the Hugging Face "
+      "repository ", kDefaultRepo, " (formerly ", kLegacyRepo, "; licence CC-BY-NC-4.0: non-commercial use only). "
+      "Download it with `huggingface-cli download ", kDefaultRepo, "` (it lands in the standard Hugging Face cache) "
+      "or into a folder of your choice, then pass --model DIR or --model ", kDefaultRepo,
+      ", or set ANICLIPART_MODEL. Nothing is downloaded by aniclipart itself.");
+}
+
+// The T2V pipeline's files, each entry with its alternatives.
+const std::vector<std::pair<std::string, std::vector<std::string>>>& t2v_files() {
+  static const std::vector<std::pair<std::string, std::vector<std::string>>> files{
+      {"model_index.json", {"model_index.json"}},
+      {"scheduler/scheduler_config.json", {"scheduler/scheduler_config.json"}},
+      {"tokenizer/vocab.json", {"tokenizer/vocab.json"}},
+      {"tokenizer/merges.txt", {"tokenizer/merges.txt"}},
+      {"text_encoder/config.json", {"text_encoder/config.json"}},
+      {"text_encoder/model.safetensors",
+       {"text_encoder/model.safetensors", "text_encoder/model.fp16.safetensors", "text_encoder/model.safetensors.index.json",
+        "text_encoder/model.fp16.safetensors.index.json"}},
+      {"unet/config.json", {"unet/config.json"}},
+      {"unet/diffusion_pytorch_model.safetensors",
+       {"unet/diffusion_pytorch_model.safetensors", "unet/diffusion_pytorch_model.fp16.safetensors",
+        "unet/diffusion_pytorch_model.safetensors.index.json", "unet/diffusion_pytorch_model.fp16.safetensors.index.json"}},
+      {"vae/config.json", {"vae/config.json"}},
+      {"vae/diffusion_pytorch_model.safetensors",
+       {"vae/diffusion_pytorch_model.safetensors", "vae/diffusion_pytorch_model.fp16.safetensors"}},
+  };
+  return files;
+}
+
+}  // namespace
+
+std::string require_t2v_model(const std::string& spec) {
+  std::vector<std::string> looked;
+  std::vector<std::string> candidates;
+  const char* env = std::getenv("ANICLIPART_MODEL");
+  if (!spec.empty()) {
+    candidates.push_back(spec);
+  } else if (env && *env) {
+    candidates.push_back("");  // resolve_model reads $ANICLIPART_MODEL
+  } else {
+    looked.push_back("--model (not given)");
+    looked.push_back("$ANICLIPART_MODEL (not set)");
+    candidates = {kDefaultRepo, kLegacyRepo};
+  }
+  std::string found, how, first_error;
+  for (const auto& c : candidates) {
+    std::error_code dir_ec;
+    if (!c.empty() && fs::is_directory(c, dir_ec)) {  // a folder: list what it lacks below
+      looked.push_back(c);
+      found = c;
+      how = "directory";
+      break;
+    }
+    try {
+      const models::ResolvedModel m = models::resolve_model(c);
+      for (const auto& s : m.searched) looked.push_back(s);
+      found = m.root;
+      how = m.how;
+      break;
+    } catch (const Error& e) {
+      const std::string what = e.what();
+      if (first_error.empty() && what.find("model not found") == std::string::npos) first_error = what;
+      // resolve_model lists where it looked in its message; keep our own list as well.
+      if (c.empty()) looked.push_back(std::string("$ANICLIPART_MODEL = ") + (env ? env : ""));
+      else std::error_code dir_ec;
+      looked.push_back(c + (fs::is_directory(c, dir_ec) ? "" : " (as a directory and in the Hugging Face cache)"));
+    }
+  }
+  auto where = [&] {
+    std::string s = "Looked at:";
+    for (const auto& l : looked) s += "\n  " + l;
+    std::string cache;
+    if (const char* h = std::getenv("HF_HUB_CACHE")) cache = h;
+    else if (const char* h2 = std::getenv("HF_HOME")) cache = std::string(h2) + "/hub";
+    else if (const char* x = std::getenv("XDG_CACHE_HOME")) cache = std::string(x) + "/huggingface/hub";
+    else if (const char* home = std::getenv("HOME")) cache = std::string(home) + "/.cache/huggingface/hub";
+    if (!cache.empty()) s += "\n  (the standard Hugging Face cache here is " + cache + ")";
+    return s;
+  };
+  if (found.empty())
+    throw input_error(spec.empty() ? (env && *env ? std::string(env) : std::string("--model")) : spec,
+                      str_cat("no text-to-video model found", first_error.empty() ? "" : " (" + first_error + ")", ".\n",
+                              where(), "\n", obtain_text()));
+  std::vector<std::string> missing;
+  for (const auto& [name, alternatives] : t2v_files()) {
+    bool ok = false;
+    for (const auto& a : alternatives) ok = ok || exists_file(fs::path(found) / a);
+    if (!ok) missing.push_back(name);
+  }
+  if (!missing.empty()) {
+    std::string list;
+    for (const auto& m : missing) list += "\n  " + m;
+    throw input_error(found, str_cat("incomplete text-to-video model (found via ", how, "): missing ", missing.size(),
+                                     " file(s):", list, "\n", where(), "\n", obtain_text()));
+  }
+  return found;
+}
+
+std::string output_name(const std::string& f) {
+  switch (anim::parse_export_format(f)) {
+    case anim::ExportFormat::Gif: return "animation.gif";
+    case anim::ExportFormat::Mp4: return "animation.mp4";
+    case anim::ExportFormat::Webp: return "animation.webp";
+    case anim::ExportFormat::PngSequence: return "frames/";
+    case anim::ExportFormat::SpriteSheet: return "animation_sprite.png";
+    case anim::ExportFormat::AnimatedSvg: return "animation.svg";
+    case anim::ExportFormat::FrameSvgs: return "svg_frames/";
+    case anim::ExportFormat::Lottie: return "animation.lottie.json";
+    case anim::ExportFormat::DotLottie: return "animation.lottie";
+    case anim::ExportFormat::Html: return "animation.html";
+  }
+  return "animation." + f;
+}
+
+namespace {
+
+c10::Device run_device(const AnimateOptions& o) {
+  return o.device == "cuda" ? c10::Device(c10::kCUDA) : c10::Device(c10::kCPU);
+}
+
+at::ScalarType run_dtype(const AnimateOptions& o) {
+  const std::string d = effective_dtype(o);
+  return d == "float16" ? at::kHalf : d == "bfloat16" ? at::kBFloat16 : at::kFloat;
+}
+
+GuidanceFn default_guidance(const AnimateOptions& o) {
+  models::ModelOptions mo;
+  mo.device = run_device(o);
+  mo.dtype = run_dtype(o);
+  if (o.loss == LossKind::XCLIP) {
+    auto loss = std::make_shared<guidance::XCLIPLoss>(guidance::XCLIPLoss::load(o.xclip_model, o.prompt, mo));
+    const bool augment = o.augment;
+    return [loss, augment](const at::Tensor& frames, at::Generator gen) {
+      at::Tensor x = frames;
+      if (augment) {
+        const guidance::AugmentParams p = guidance::sample_augment(frames.size(1), frames.size(2), gen);
+        x = guidance::apply_augment(frames.permute({0, 3, 1, 2}), p).permute({0, 2, 3, 1});
+      }
+      GuidanceTerms t;
+      t.loss = loss->loss(x);
+      return t;
+    };
+  }
+  const std::string dir = require_t2v_model(o.model);
+  models::TextToVideoPipeline pipe = models::TextToVideoPipeline::load(dir, mo, o.variant);
+  guidance::SDSOptions so;
+  so.guidance_scale = o.guidance_scale;
+  so.t_min = o.t_min;
+  so.t_max = o.t_max;
+  so.augment = o.augment;
+  so.same_noise_for_frames = o.same_noise_for_frames;
+  auto sds = std::make_shared<guidance::VideoSDS>(std::move(pipe), o.prompt, so, o.negative_prompt, true);
+  return [sds](const at::Tensor& frames, at::Generator gen) {
+    const guidance::SDSStep s = sds->step(frames, gen);
+    GuidanceTerms t;
+    t.loss = s.loss;
+    t.t = s.t;
+    t.grad_norm = s.grad_norm;
+    return t;
+  };
+}
+
+// Rigs the input (or reads a given rig.json) and returns the rig document.
+std::string make_rig_json(const AnimateOptions& o) {
+  const RigInputs& a = o.rig;
+  if (!a.rig.empty()) {
+    const std::string text = core::read_file(a.rig);
+    anim::rigged_from_json(text, a.rig);  // validates (and needs its scene_svg)
+    return text;
+  }
+  const std::string ext = fs::path(o.input).extension().string();
+  if (ext == ".png" || ext == ".PNG")
+    throw input_error(o.input, "PNG input is not supported by this build yet: vectorise the image to SVG first "
+                               "(e.g. with potrace or vtracer) and pass the SVG");
+  const svg::Scene source = svg::read_svg_file(o.input);
+  svg::NormalizeOptions no;
+  no.canvas_size = a.canvas;
+  const svg::Scene scene = svg::normalize(source, no);
+  rig::RigOptions ro;
+  ro.rho = a.rho;
+  ro.min_angle = a.min_angle;
+  ro.max_area = a.max_area;
+  ro.subdivide = a.subdivide;
+  rig::KeypointInput given;
+  bool have_given = false;
+  if (!a.keypoints.empty()) {
+    const rig::KeypointFile kf = rig::read_keypoint_svg_file(a.keypoints);
+    const double w = kf.view_width > 0 ? kf.view_width : source.width;
+    const double h = kf.view_height > 0 ? kf.view_height : source.height;
+    given.keypoints = rig::frame_to_canvas(kf.points, kf.view_x, kf.view_y, w, h, a.canvas);
+    have_given = true;
+  } else if (!a.pose.empty()) {
+    const rig::Pose13 pose = rig::read_coco_pose_file(a.pose);
+    given.keypoints = rig::frame_to_canvas(pose.points, 0, 0, source.width, source.height, a.canvas);
+    given.bones = pose.bones;
+    have_given = true;
+  }
+  if (!a.skeleton.empty()) {
+    if (!have_given) throw usage_error("--skeleton needs --keypoints or --pose (automatic rigs make their own bones)");
+    given.bones = rig::read_skeleton_file(a.skeleton, static_cast<int>(given.keypoints.size()));
+  }
+  std::vector<rig::LayerSpec> layers;
+  if (a.layers == "auto") {
+    layers = rig::layers_from_groups(scene);
+  } else if (!a.layers.empty()) {
+    layers = rig::read_layer_json_file(a.layers, static_cast<int>(scene.paths.size()),
+                                       have_given ? static_cast<int>(given.keypoints.size()) : -1);
+    if (!have_given)
+      for (auto& l : layers) l.keypoint_indices.clear();
+  }
+  const rig::Rig r = rig::rig_scene(scene, ro, have_given ? &given : nullptr, layers, o.input);
+  return rig::rig_to_json(r, svg::write_svg(scene));
+}
+
+void write_exports(const anim::Animation& a, const fs::path& dir, const std::vector<std::string>& formats,
+                   std::vector<std::string>* written) {
+  const anim::Playback pb = anim::play(a, join(dir, "anim.json"));
+  for (const auto& f : formats) {
+    const anim::ExportFormat format = anim::parse_export_format(f);
+    const std::string name = output_name(f);
+    fs::path path = dir / name;
+    if (name.back() == '/') fs::create_directories(path);
+    const std::vector<std::string> files = anim::export_animation(pb, path.string(), format, anim::ExportOptions{});
+    if (written) written->insert(written->end(), files.begin(), files.end());
+  }
+}
+
+void write_preview(const anim::Animation& a, const fs::path& dir, int64_t step) {
+  fs::create_directories(dir / "previews");
+  char name[64];
+  std::snprintf(name, sizeof name, "step_%04lld.gif", static_cast<long long>(step));
+  anim::export_animation(anim::play(a, "preview"), join(dir / "previews", name), anim::ExportFormat::Gif,
+                         anim::ExportOptions{});
+}
+
+RunResult optimise_folder(const fs::path& dir, const RunControl& control) {
+  const std::string config_path = join(dir, "config.json"), rig_path = join(dir, "rig.json");
+  const std::string config_text = core::read_file(config_path);
+  const AnimateOptions o = options_from_json(config_text, config_path);
+  validate_options(o);
+  const anim::RiggedClipart rigged = anim::rigged_from_json(core::read_file(rig_path), rig_path);
+  const AnimateProblem problem = make_problem(rigged, o, rig_path);
+  AnimationOptimizer opt(problem, o);
+  if (exists_file(dir / "checkpoint.json")) opt.load_checkpoint(dir.string());
+  RunResult res;
+  auto say = [&](const std::string& s) {
+    if (control.progress) std::fprintf(stderr, "animate: %s\n", s.c_str());
+  };
+  const auto done_outputs = [&] {
+    const anim::Animation a = opt.animation(config_text);
+    const std::string anim_path = join(dir, "anim.json");
+    anim::write_animation(anim_path, a);
+    res.outputs.push_back(anim_path);
+    write_exports(a, dir, o.formats, &res.outputs);
+  };
+  if (opt.next_step() < o.steps && (control.stop_after < 0 || opt.next_step() < control.stop_after)) {
+    GuidanceFn guidance = control.guidance_factory ? control.guidance_factory(o) : default_guidance(o);
+    InterruptGuard guard;
+    std::unique_ptr<core::Progress> bar;
+    if (control.progress) {
+      if (opt.next_step() > 0) say(str_cat("resuming at step ", opt.next_step(), " of ", o.steps));
+      bar = std::make_unique<core::Progress>("animate", static_cast<long>(o.steps));
+    }
+    while (opt.next_step() < o.steps) {
+      if (control.stop_after >= 0 && opt.next_step() >= control.stop_after) break;
+      const StepReport r = opt.step(guidance);
+      if (control.on_step) control.on_step(r, opt);
+      const int64_t done = opt.next_step();
+      if (bar) {
+        std::vector<std::pair<std::string, double>> vals{{"loss", r.loss}, {"sds", r.guidance}};
+        if (o.skeleton) vals.emplace_back("skel", r.skeleton);
+        if (r.t >= 0) vals.emplace_back("t", static_cast<double>(r.t));
+        vals.emplace_back("lr", r.lr);
+        bar->update(static_cast<long>(done), vals);
+      }
+      if (o.checkpoint_every > 0 && done % o.checkpoint_every == 0 && done < o.steps) opt.save_checkpoint(dir.string());
+      if (o.preview_every > 0 && done % o.preview_every == 0 && done < o.steps) {
+        write_preview(opt.animation(config_text), dir, done);
+      }
+      if (g_stop_signal != 0) {
+        if (bar) bar->finish();
+        opt.save_checkpoint(dir.string());
+        anim::write_animation(join(dir, "anim.json"), opt.animation(config_text));
+        say(str_cat("interrupted after step ", done, " of ", o.steps, "; checkpoint written to ", dir.string(),
+                    ". Continue with: aniclipart animate --resume ", dir.string()));
+        res.steps_done = done;
+        res.interrupted = true;
+        return res;
+      }
+    }
+    if (bar) bar->finish();
+  }
+  opt.save_checkpoint(dir.string());
+  res.steps_done = opt.next_step();
+  if (opt.next_step() < o.steps) {
+    anim::write_animation(join(dir, "anim.json"), opt.animation(config_text));
+    say(str_cat("stopped after step ", res.steps_done, " of ", o.steps, " (--stop-after); continue with: aniclipart animate --resume ",
+                dir.string()));
+    return res;
+  }
+  done_outputs();
+  res.complete = true;
+  say(str_cat("done: ", res.steps_done, " steps; wrote ", res.outputs.size(), " file(s) to ", dir.string()));
+  return res;
+}
+
+}  // namespace
+
+RunResult start_run(const AnimateOptions& options, const std::string& out_dir, const RunControl& control) {
+  validate_options(options);
+  const fs::path dir(out_dir);
+  if (exists_file(dir / "checkpoint.json"))
+    throw usage_error(str_cat(out_dir, " already holds a run (checkpoint.json); continue it with --resume ", out_dir,
+                              " or choose another output folder"));
+  // Check the model before the (slow) rigging so a missing model fails fast.
+  if (!control.guidance_factory && options.loss == LossKind::VideoSDS) require_t2v_model(options.model);
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec) throw input_error(out_dir, "cannot create the output folder: " + ec.message());
+  const std::string rig_json = make_rig_json(options);
+  core::write_file_atomic(join(dir, "rig.json"), rig_json);
+  core::write_file_atomic(join(dir, "config.json"), options_to_json(options));
+  return optimise_folder(dir, control);
+}
+
+RunResult resume_run(const std::string& out_dir, const RunControl& control) {
+  const fs::path dir(out_dir);
+  for (const char* f : {"config.json", "rig.json"})
+    if (!exists_file(dir / f)) throw input_error(join(dir, f), "missing: not an animate run folder (nothing to resume)");
+  return optimise_folder(dir, control);
+}
+
+}  // namespace aniclipart::animate

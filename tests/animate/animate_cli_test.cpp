@@ -1,0 +1,82 @@
+// The `aniclipart animate` command: exit codes, the missing-model message, --resume rules, a short run.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "animate/animate_fixtures.h"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct Result {
+  int code = -1;
+  std::string err;
+};
+
+Result run_cli(const std::string& args, const std::string& name) {
+  const fs::path dir = fs::path(aniclipart::test::temp_dir()) / ("animate_cli_" + name);
+  fs::create_directories(dir);
+  const std::string err_file = (dir / "stderr.txt").string();
+  const std::string cmd = std::string(ANICLIPART_CLI) + " animate " + args + " 2> " + err_file;
+  const int status = std::system(cmd.c_str());
+  Result r;
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  std::ifstream in(err_file);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  r.err = ss.str();
+  return r;
+}
+
+std::string out_dir(const std::string& name) {
+  const fs::path d = fs::path(aniclipart::test::temp_dir()) / ("animate_cli_run_" + name);
+  fs::remove_all(d);
+  return d.string();
+}
+
+std::string tiny() { return aniclipart::test::shared_path("fixtures/tiny-t2v"); }
+
+std::string dog_args() {
+  using namespace aniclipart::animate::test;
+  return dog_svg() + " --prompt 'a dog' --keypoints " + dog_keypoints() + " --skeleton " + dog_skeleton() +
+         " --max-area 120 --frames 4 --loop-count 1 --render-size 64 --inter-dim 16 --quiet";
+}
+
+}  // namespace
+
+TEST(animate_cli, missingModelIsOneClearErrorWithExitCode2) {
+  const std::string missing = out_dir("no_model_here");
+  const Result r = run_cli(dog_args() + " --model " + missing + " -o " + out_dir("missing"), "missing");
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find("ali-vilab/text-to-video-ms-1.7b"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("CC-BY-NC-4.0"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find(missing), std::string::npos) << r.err;
+  // One message: a single "error:" line prefix.
+  EXPECT_EQ(r.err.find("error:"), r.err.rfind("error:")) << r.err;
+  EXPECT_FALSE(fs::exists(fs::path(out_dir("missing")) / "config.json"));
+}
+
+TEST(animate_cli, usageErrors) {
+  EXPECT_EQ(run_cli("--resume " + out_dir("x") + " --frames 8", "resume_extra").code, 1);
+  EXPECT_EQ(run_cli(dog_args() + " --model " + tiny() + " --deformation mls -o " + out_dir("bad"), "bad_def").code, 1);
+  EXPECT_EQ(run_cli("--prompt x", "no_input").code, 1);
+  EXPECT_EQ(run_cli("--resume " + out_dir("nothing"), "resume_nothing").code, 2);
+}
+
+TEST(animate_cli, stopAfterThenResumeCompletesTheRun) {
+  const std::string out = out_dir("short");
+  const std::string common = dog_args() + " --model " + tiny() + " --steps 2 --formats gif -o " + out;
+  const Result a = run_cli(common + " --stop-after 1", "short_a");
+  ASSERT_EQ(a.code, 0) << a.err;
+  EXPECT_TRUE(fs::exists(fs::path(out) / "checkpoint.safetensors"));
+  EXPECT_FALSE(fs::exists(fs::path(out) / "animation.gif"));
+  const Result b = run_cli("--resume " + out + " --quiet", "short_b");
+  ASSERT_EQ(b.code, 0) << b.err;
+  EXPECT_TRUE(fs::exists(fs::path(out) / "animation.gif"));
+  EXPECT_TRUE(fs::exists(fs::path(out) / "anim.json"));
+}
