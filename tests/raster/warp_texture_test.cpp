@@ -210,6 +210,26 @@ TEST(warp_texture, TextureGradientIsTheAdjointOfTheSampling) {
   EXPECT_NEAR((g * other).sum().item<double>(), lo, 1e-10);
 }
 
+TEST(warp_texture, BatchOfFramesEqualsFramesOneByOne) {
+  // Frames are independent: a batch of 3 (bands of different frames run on different threads)
+  // gives the single-frame images and gradients exactly.
+  const at::Tensor tex = smooth_texture(40, 36, 2);
+  const GridMesh m = grid_mesh(6, 6, -1, -1, 41, 37);
+  at::manual_seed(8);
+  const at::Tensor v = m.vertices.unsqueeze(0) + 1.5 * at::randn({3, m.vertices.size(0), 2}, at::kDouble);
+  const at::Tensor w = at::rand({3, 36, 40, 4}, at::kDouble);
+  at::Tensor vb = v.clone().requires_grad_(true);
+  const at::Tensor batch = raster::warp_texture(tex, m.vertices, m.faces, vb, size_options(40, 36));
+  const at::Tensor gb = torch::autograd::grad({(batch * w).sum()}, {vb})[0];
+  for (int64_t f = 0; f < 3; ++f) {
+    at::Tensor vf = v.narrow(0, f, 1).clone().requires_grad_(true);
+    const at::Tensor one = raster::warp_texture(tex, m.vertices, m.faces, vf, size_options(40, 36));
+    const at::Tensor gf = torch::autograd::grad({(one * w.narrow(0, f, 1)).sum()}, {vf})[0];
+    EXPECT_TRUE(at::equal(one[0], batch[f])) << f;
+    EXPECT_TRUE(at::equal(gf[0], gb[f])) << f;
+  }
+}
+
 TEST(warp_texture, FloatAndDoubleAgree) {
   const GridMesh m = grid_mesh(6, 6, -1, -1, 33, 33);
   at::manual_seed(4);
