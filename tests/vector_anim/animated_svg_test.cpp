@@ -200,7 +200,8 @@ TEST(write_frame_svgs, one_static_svg_per_frame_that_reads_back_to_the_frame) {
 // The acceptance check: the animated SVG of three clipart, sampled in headless Chromium at frame
 // times (Hold: the middle of each frame; Linear: the frame times themselves), matches our own
 // render of each frame. Threshold: mean absolute RGB difference over white ≤ 2/255 per frame
-// (anti-aliasing differences between Skia and our area coverage; measured ≤ 0.9/255).
+// (anti-aliasing differences between Skia and our area coverage; measured ≤ 1.3/255). The layered
+// twemoji has half its paths in an opacity group.
 TEST(animated_svg, chromium_playback_matches_our_frames) {
   if (test::chromium().empty()) GTEST_SKIP() << "chromium is not installed (scripts/setup.sh installs it)";
   constexpr int kFrames = 8, kCell = 96;
@@ -208,6 +209,7 @@ TEST(animated_svg, chromium_playback_matches_our_frames) {
   std::vector<VectorAnimation> anims;
   for (const std::string& file : test::clipart_files())
     anims.push_back(test::sine_bend_animation(test::load_fitted(file, kCell), kFrames, kFps));
+  test::add_opacity_group(anims.back(), 0.6f);
   // Rows: clipart × {hold, linear}; columns: frames.
   std::string html = "<!DOCTYPE html><html><head><style>body{margin:0;background:#fff}"
                      "div{position:absolute;width:96px;height:96px;overflow:hidden}svg{display:block}</style></head><body>";

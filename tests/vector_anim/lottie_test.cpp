@@ -295,12 +295,14 @@ TEST(lottie_json, element_opacity_fades_fill_and_stroke_as_one_in_rlottie) {
 }
 
 // The acceptance check: rlottie's render of each frame of our Lottie matches our own render of
-// the frame. Threshold: mean absolute RGB difference over white ≤ 3/255 per frame (anti-aliasing,
-// radial gradients under non-similar affines use a circle of the same area; measured ≤ 1.5/255).
+// the frame (the layered twemoji with half its paths in an opacity group). Threshold: mean absolute
+// RGB difference over white ≤ 3/255 per frame (anti-aliasing; radial gradients under non-similar
+// affines use a circle of the same area; measured ≤ 0.7/255).
 TEST(lottie_json, rlottie_render_matches_our_frames) {
   constexpr int kFrames = 12, kSize = 128;
   for (const std::string& file : test::clipart_files()) {
-    const VectorAnimation a = test::sine_bend_animation(test::load_fitted(file, kSize), kFrames, 12);
+    VectorAnimation a = test::sine_bend_animation(test::load_fitted(file, kSize), kFrames, 12);
+    if (file == test::clipart_files().back()) test::add_opacity_group(a, 0.6f);  // overlapping layers, faded as one
     const std::string text = lottie_json(a);
     double worst = 0;
     for (int f = 0; f < kFrames; ++f) {
@@ -357,11 +359,7 @@ TEST(lottie_json, passes_the_lottie_specification_validator) {
       VectorAnimation a = test::sine_bend_animation(test::load_fitted(file, 128), 6, 12);
       if (n == 0) {
         a.background = svg::Rgba{1, 1, 1, 1};
-        for (svg::Scene& s : a.frames) {  // an opacity group: a precomposition
-          s.opacity_groups.push_back({"half", 0.8f, -1});
-          for (size_t i = 0; i < s.paths.size() / 2; ++i)
-            if (s.paths[i].opacity_group < 0) s.paths[i].opacity_group = static_cast<int>(s.opacity_groups.size()) - 1;
-        }
+        test::add_opacity_group(a, 0.8f);  // a precomposition
       }
       LottieOptions o;
       o.interpolation = mode;

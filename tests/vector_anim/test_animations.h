@@ -115,6 +115,15 @@ inline VectorAnimation sine_bend_animation(const svg::Scene& s, int frames, doub
   return a;
 }
 
+/// Puts the first half of the paths that have no opacity group into a new one (`opacity`).
+inline void add_opacity_group(VectorAnimation& a, float opacity) {
+  for (svg::Scene& s : a.frames) {
+    s.opacity_groups.push_back({"test-group", opacity, -1});
+    for (size_t i = 0; i < s.paths.size() / 2; ++i)
+      if (s.paths[i].opacity_group < 0) s.paths[i].opacity_group = static_cast<int>(s.opacity_groups.size()) - 1;
+  }
+}
+
 /// An image as straight RGB in [0, 1] composited over white, row-major, 3 floats per pixel.
 struct RgbImage {
   int width = 0, height = 0;
