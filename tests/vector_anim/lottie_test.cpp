@@ -229,6 +229,32 @@ TEST(lottie_json, gradient_strokes_and_radial_gradients) {
   EXPECT_EQ(gf["h"]["k"], 20);
 }
 
+TEST(lottie_json, composition_size_option_scales_the_content) {
+  VectorAnimation a = two_squares(2);
+  for (svg::Scene& s : a.frames) {
+    s.paths[1].stroke.kind = svg::Paint::Kind::Solid;
+    s.paths[1].stroke.color = {0, 1, 0, 1};
+    s.paths[1].stroke_style.width = 3;
+    s.opacity_groups.push_back({"g", 0.7f, -1});
+    s.paths[0].opacity_group = 0;
+  }
+  LottieOptions o;
+  o.width = 128;
+  o.height = 72;
+  const std::string text = lottie_json(a, o);
+  const json j = json::parse(text);
+  EXPECT_EQ(j["w"], 128);
+  EXPECT_EQ(j["h"], 72);
+  const test::RgbImage theirs = test::render_rlottie(text, 1, 128, 72);
+  const raster::RenderOptions ro = raster::fit_options(a.frames[1], 128, 72);
+  const at::Tensor t = raster::render_scene(a.frames[1], ro).contiguous();
+  test::RgbImage ours{128, 72, std::vector<float>(128 * 72 * 3)};
+  const float* p = t.data_ptr<float>();
+  for (size_t i = 0; i < 128 * 72; ++i)
+    for (int c = 0; c < 3; ++c) ours.rgb[3 * i + c] = p[4 * i + c] + (1 - p[4 * i + 3]);
+  EXPECT_LE(test::mean_abs_diff(ours, theirs), 2.0 / 255);
+}
+
 TEST(lottie_json, background_is_a_solid_layer_at_the_bottom) {
   VectorAnimation a = two_squares(2);
   a.background = svg::Rgba{1, 0.5f, 0, 1};
