@@ -115,26 +115,29 @@ TEST(write_gif, few_colours_give_an_exact_palette_and_lossless_frames) {
 TEST(write_gif, transparency_keeps_a_one_bit_alpha_and_mattes_edges_over_the_background) {
   const std::string dir = video_scratch("gif_alpha");
   const auto frames = synthetic_frames(6, 96, 96, false);
-  video::GifOptions o;
-  o.transparent = true;
-  o.background = {255, 255, 255};
-  video::write_gif(dir + "/a.gif", frames, o);
-  const auto d = video::decode_video(dir + "/a.gif");
-  EXPECT_TRUE(d.info.has_alpha);
-  ASSERT_EQ(d.frames.size(), frames.size());
-  for (size_t i = 0; i < frames.size(); ++i) {
-    size_t alpha_wrong = 0;
-    double err = 0;
-    size_t opaque = 0;
-    const auto over = test::over_color(frames[i], 255, 255, 255);
-    for (size_t k = 3; k < frames[i].pixels.size(); k += 4) {
-      const bool in_opaque = frames[i].pixels[k] >= 128;
-      if ((d.frames[i].pixels[k] == 255) != in_opaque) ++alpha_wrong;
-      if (in_opaque)
-        for (int c = 1; c <= 3; ++c) err += std::abs(over.pixels[k - c] - d.frames[i].pixels[k - c]), ++opaque;
+  for (auto pal : {video::GifPalette::Global, video::GifPalette::PerFrame}) {
+    video::GifOptions o;
+    o.transparent = true;
+    o.background = {255, 255, 255};
+    o.palette = pal;
+    video::write_gif(dir + "/a.gif", frames, o);
+    const auto d = video::decode_video(dir + "/a.gif");
+    EXPECT_TRUE(d.info.has_alpha);
+    ASSERT_EQ(d.frames.size(), frames.size());
+    for (size_t i = 0; i < frames.size(); ++i) {
+      size_t alpha_wrong = 0;
+      double err = 0;
+      size_t opaque = 0;
+      const auto over = test::over_color(frames[i], 255, 255, 255);
+      for (size_t k = 3; k < frames[i].pixels.size(); k += 4) {
+        const bool in_opaque = frames[i].pixels[k] >= 128;
+        if ((d.frames[i].pixels[k] == 255) != in_opaque) ++alpha_wrong;
+        if (in_opaque)
+          for (int c = 1; c <= 3; ++c) err += std::abs(over.pixels[k - c] - d.frames[i].pixels[k - c]), ++opaque;
+      }
+      EXPECT_EQ(alpha_wrong, 0u) << "frame " << i << " palette " << int(pal);  // no trails of earlier frames
+      EXPECT_LE(err / opaque, kGifMeanAbsGradient) << "frame " << i;
     }
-    EXPECT_EQ(alpha_wrong, 0u) << "frame " << i;  // every frame replaces the previous (no trails)
-    EXPECT_LE(err / opaque, kGifMeanAbsGradient) << "frame " << i;
   }
 }
 
