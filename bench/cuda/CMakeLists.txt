@@ -18,3 +18,8 @@ target_link_libraries(t2v_cuda_bench PRIVATE aniclipart::models)
 if(TORCH_CUDA_LIBRARIES)
   target_compile_definitions(t2v_cuda_bench PRIVATE T2V_BENCH_CUDA=1)
 endif()
+# The SDS-step mode (guidance::VideoSDS, the animate loop's loss) when the guidance module is part of the tree.
+if(TARGET aniclipart_guidance)
+  target_link_libraries(t2v_cuda_bench PRIVATE aniclipart::guidance)
+  target_compile_definitions(t2v_cuda_bench PRIVATE T2V_BENCH_SDS=1)
+endif()

@@ -7,18 +7,22 @@
 #      travels with the working tree). Run `bench_t2v.sh --prepare-only` on the dev machine first.
 #   2. configure + build bench/cuda (the tree in ANICLIPART_TORCH_ONLY mode + t2v_cuda_bench) against
 #      torch.utils.cmake_prefix_path (or $TORCH_PREFIX, e.g. a CPU LibTorch for a smoke build).
-#   3. run fp16 and bf16 at the real architecture (CFG batch 2, 24 frames, 32x32 latent = 256 px).
+#   3. run fp16 and bf16 at the real architecture (CFG batch 2, 24 frames, 32x32 latent = 256 px): the
+#      network timings and the VideoSDS step (--mode nets|sds|all).
+# Smoke test without a GPU (CPU LibTorch): TORCH_PREFIX=/usr/share/cmake/Caffe2/.. or similar, then
+#   bench/cuda/bench_t2v.sh --device cpu --tiny --dtypes fp32   (tiny-t2v configs, 4 frames at 64 px)
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
 root="$(cd "$here/../.." && pwd)"
 build="${BUILD_DIR:-$root/build-cuda}"
 third="$here/third_party"
 
-prepare_only=0; build_only=0; run_args=()
+prepare_only=0; build_only=0; tiny=0; run_args=()
 for a in "$@"; do
   case "$a" in
     --prepare-only) prepare_only=1 ;;
     --build-only) build_only=1 ;;
+    --tiny) tiny=1; run_args+=("$a") ;;
     *) run_args+=("$a") ;;
   esac
 done
@@ -40,6 +44,17 @@ for c in unet vae; do
   if [[ ! -f "$third/configs/$c/config.json" && -f "$root/../shared/$cfg_rel/$c/config.json" ]]; then
     mkdir -p "$third/configs/$c"
     cp "$root/../shared/$cfg_rel/$c/config.json" "$third/configs/$c/config.json"
+  fi
+done
+# The scheduler config (for the SDS mode) and the tiny fixture configs (for --tiny) travel the same way.
+if [[ ! -f "$third/configs/scheduler/scheduler_config.json" && -f "$root/../shared/$cfg_rel/scheduler/scheduler_config.json" ]]; then
+  mkdir -p "$third/configs/scheduler"
+  cp "$root/../shared/$cfg_rel/scheduler/scheduler_config.json" "$third/configs/scheduler/"
+fi
+for c in unet vae; do
+  if [[ ! -f "$third/configs-tiny/$c/config.json" && -f "$root/../shared/fixtures/tiny-t2v/$c/config.json" ]]; then
+    mkdir -p "$third/configs-tiny/$c"
+    cp "$root/../shared/fixtures/tiny-t2v/$c/config.json" "$third/configs-tiny/$c/config.json"
   fi
 done
 [[ $prepare_only -eq 1 ]] && exit 0
@@ -66,5 +81,22 @@ config_of() {
   echo "bench_t2v: no $1/config.json found (run --prepare-only on the dev machine)" >&2
   exit 2
 }
-unet_cfg="$(config_of unet)"; vae_cfg="$(config_of vae)"
-"$build/t2v_cuda_bench" --unet-config "$unet_cfg" --vae-config "$vae_cfg" ${run_args[@]+"${run_args[@]}"}
+scheduler_of() {
+  for d in "$root/../shared/$cfg_rel" "$root/shared/$cfg_rel" "$third/configs"; do
+    [[ -f "$d/scheduler/scheduler_config.json" ]] && { echo "$d/scheduler/scheduler_config.json"; return; }
+  done
+  echo "bench_t2v: no scheduler/scheduler_config.json found (run --prepare-only on the dev machine)" >&2
+  exit 2
+}
+if [[ $tiny -eq 1 ]]; then
+  config_of() {
+    for d in "$root/../shared/fixtures/tiny-t2v" "$root/shared/fixtures/tiny-t2v" "$third/configs-tiny"; do
+      [[ -f "$d/$1/config.json" ]] && { echo "$d/$1/config.json"; return; }
+    done
+    echo "bench_t2v: no tiny $1/config.json found (run --prepare-only on the dev machine)" >&2
+    exit 2
+  }
+fi
+unet_cfg="$(config_of unet)"; vae_cfg="$(config_of vae)"; sched_cfg="$(scheduler_of)"
+"$build/t2v_cuda_bench" --unet-config "$unet_cfg" --vae-config "$vae_cfg" --scheduler-config "$sched_cfg" \
+  ${run_args[@]+"${run_args[@]}"}

@@ -5,7 +5,14 @@
 //
 //   t2v_cuda_bench [--unet-config F] [--vae-config F] [--frames 24] [--latent 32] [--iters 10] [--warmup 3]
 //                  [--dtypes fp16,bf16] [--device cuda|cpu] [--no-vae]
+//                  [--mode nets|sds|all] [--scheduler-config F] [--tiny]
 // --device cpu with a tiny config is the smoke test used on machines without a GPU.
+// --mode sds (part of the default `all`) times guidance::VideoSDS::step + loss.backward() as the animate loop
+// calls it: frames [F, 8·latent, 8·latent, 3] requiring grad → shared augmentation → VAE encode with autograd →
+// UNet3D CFG batch 2 → g → backward into the frames, one CPU generator per step; it prints ms per step with
+// its breakdown (augment, VAE encode fwd, UNet ×2, VAE backward) and the peak CUDA memory, with VAE encoder
+// checkpointing off and on. --tiny: the tiny fixture sizes (4 frames, 8×8 latent, 2 iterations, fp32 on the
+// CPU) for a smoke run; pass the tiny configs with --unet-config/--vae-config (bench_t2v.sh --tiny does).
 #include <ATen/ATen.h>
 #include <c10/core/DeviceGuard.h>
 #include <torch/cuda.h>
@@ -20,6 +27,13 @@
 #include "aniclipart/core/error.h"
 #include "aniclipart/models/unet3d/unet3d.h"
 #include "aniclipart/models/vae/autoencoder_kl.h"
+
+#if defined(T2V_BENCH_SDS)
+#include <ATen/CPUGeneratorImpl.h>
+
+#include "aniclipart/guidance/video_sds.h"
+#include "aniclipart/models/pipeline/text_to_video.h"
+#endif
 
 #if defined(T2V_BENCH_CUDA)
 #include <c10/cuda/CUDACachingAllocator.h>
@@ -36,6 +50,10 @@ struct Args {
   std::vector<std::string> dtypes{"fp16", "bf16"};
   std::string device = "cuda";
   bool vae = true;
+  std::string mode = "all";  // nets | sds | all
+  std::string scheduler_config =
+      "../shared/fixtures/manifests/real_configs/text-to-video-ms-1.7b/scheduler/scheduler_config.json";
+  bool tiny = false;
 };
 
 Args parse(int argc, char** argv) {
@@ -54,6 +72,15 @@ Args parse(int argc, char** argv) {
     else if (k == "--warmup") a.warmup = std::stoll(next());
     else if (k == "--device") a.device = next();
     else if (k == "--no-vae") a.vae = false;
+    else if (k == "--mode") a.mode = next();
+    else if (k == "--scheduler-config") a.scheduler_config = next();
+    else if (k == "--tiny") {
+      a.tiny = true;
+      a.frames = 4;
+      a.latent = 8;
+      a.iters = 2;
+      a.warmup = 1;
+    }
     else if (k == "--dtypes") {
       a.dtypes.clear();
       std::stringstream ss(next());
@@ -62,6 +89,8 @@ Args parse(int argc, char** argv) {
       throw aniclipart::usage_error("unknown option " + k);
     }
   }
+  if (a.mode != "nets" && a.mode != "sds" && a.mode != "all")
+    throw aniclipart::usage_error("--mode must be nets, sds or all, got " + a.mode);
   return a;
 }
 
@@ -160,6 +189,57 @@ void run_dtype(const Args& a, const at::Device& device, const std::string& name,
   }
 }
 
+
+#if defined(T2V_BENCH_SDS)
+// guidance::VideoSDS step + backward at the configured architecture with random weights.
+void run_sds(const Args& a, const at::Device& device, const std::string& name, at::ScalarType dtype) {
+  const auto opts = at::TensorOptions().device(device).dtype(dtype);
+  m::TextToVideoPipeline p;
+  p.unet = m::UNet3DConditionModel(m::UNet3DConfig::from_file(a.unet_config), opts);
+  m::init_random_weights(*p.unet, 0);
+  p.vae = m::AutoencoderKL(m::VAEConfig::from_file(a.vae_config), opts);
+  m::init_random_weights(*p.vae, 1);
+  p.scheduler = m::DDIMScheduler(m::SchedulerConfig::from_file(a.scheduler_config));
+  at::manual_seed(0);
+  const at::Tensor text = at::randn({2, 77, p.unet->config.cross_attention_dim}, opts);  // [uncond; cond]
+  const int64_t px = a.latent * p.vae->config.downsample_factor();
+  const at::Tensor base = at::rand({a.frames, px, px, 3}, at::TensorOptions().device(device));  // rendered frames
+  for (bool checkpoint : {false, true}) {
+    aniclipart::guidance::SDSOptions o;  // the official settings: s = 50, t ∈ [50, 948], augmentation on
+    o.checkpoint_encoder = checkpoint;
+    aniclipart::guidance::VideoSDS sds(p, text, o);
+    double aug = 0, enc = 0, unet = 0, bwd = 0, total = 0;
+    int64_t counted = 0;
+    reset_peak(device);
+    for (int64_t i = 0; i < a.warmup + a.iters; ++i) {
+      at::Tensor x = base.clone().requires_grad_(true);
+      aniclipart::guidance::SDSTrace trace;
+      trace.time_phases = true;
+      sync(device);
+      const auto t0 = std::chrono::steady_clock::now();
+      const auto s = sds.step(x, at::detail::createCPUGenerator(static_cast<uint64_t>(1000 + i)), &trace);
+      const auto t1 = std::chrono::steady_clock::now();
+      s.loss.backward();
+      sync(device);
+      const auto t2 = std::chrono::steady_clock::now();
+      if (i < a.warmup) continue;
+      aug += trace.augment_ms;
+      enc += trace.encode_ms;
+      unet += trace.unet_ms;
+      bwd += std::chrono::duration<double, std::milli>(t2 - t1).count();
+      total += std::chrono::duration<double, std::milli>(t2 - t0).count();
+      ++counted;
+    }
+    const double n = static_cast<double>(counted);
+    std::printf("%s  VideoSDS step + backward (%lld frames %lldx%lld, CFG 50, augmentation on, checkpointing %s): "
+                "%.1f ms/step = augment %.1f + VAE encode fwd %.1f + UNet x2 %.1f + VAE backward %.1f; peak %s\n",
+                name.c_str(), static_cast<long long>(a.frames), static_cast<long long>(px),
+                static_cast<long long>(px), checkpoint ? "on" : "off", total / n, aug / n, enc / n, unet / n,
+                bwd / n, peak_text(peak_gib(device)).c_str());
+  }
+}
+#endif
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -174,7 +254,12 @@ int main(int argc, char** argv) {
       const at::ScalarType dt = d == "fp16" ? at::kHalf : d == "bf16" ? at::kBFloat16 : d == "fp32" ? at::kFloat
                                                                                                    : at::kByte;
       if (dt == at::kByte) throw aniclipart::usage_error("--dtypes entries must be fp16, bf16 or fp32, got " + d);
-      run_dtype(a, device, d, dt);
+      if (a.mode != "sds") run_dtype(a, device, d, dt);
+#if defined(T2V_BENCH_SDS)
+      if (a.mode != "nets") run_sds(a, device, d, dt);
+#else
+      if (a.mode == "sds") throw aniclipart::usage_error("--mode sds: built without the guidance module");
+#endif
     }
     return 0;
   } catch (const aniclipart::Error& e) {
