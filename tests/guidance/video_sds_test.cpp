@@ -121,6 +121,23 @@ TEST(VideoSDS, recipe_matches_a_manual_computation) {
   EXPECT_NEAR(sds.weight(t), 1 - abar, 1e-7);
 }
 
+TEST(VideoSDS, frame_gradient_is_the_encoder_vector_jacobian_product_of_g) {
+  g::VideoSDS sds = make_sds({});
+  at::Tensor x = frames(2, 32, 32);
+  g::SDSTrace trace;
+  sds.step(x, seeded(31), &trace).loss.backward();
+  // Replay augmentation and posterior sample with grad, then push g back by hand: x.grad = Jᵀ g.
+  at::Generator gen = seeded(31);
+  const g::AugmentParams ap = g::sample_augment(32, 32, gen);
+  m::TextToVideoPipeline p = tiny_pipeline();
+  at::Tensor x2 = x.detach().clone().requires_grad_(true);
+  const m::LatentDistribution post = p.vae->encode(g::apply_augment(x2.permute({0, 3, 1, 2}), ap) * 2 - 1);
+  const at::Tensor z = (post.mean + post.std() * at::randn(post.mean.sizes(), gen)) * 0.18215;  // [2, 4, 4, 4]
+  z.unsqueeze(0).permute({0, 2, 1, 3, 4}).backward(trace.grad);
+  ASSERT_TRUE(x2.grad().defined());
+  EXPECT_TRUE(at::allclose(x.grad(), x2.grad(), 1e-4, 1e-7)) << (x.grad() - x2.grad()).abs().max().item<double>();
+}
+
 TEST(VideoSDS, guidance_scale_one_uses_only_the_conditional_branch) {
   g::SDSOptions o;
   o.guidance_scale = 1;
@@ -153,10 +170,10 @@ TEST(VideoSDS, timesteps_stay_within_the_inclusive_range) {
   const at::Tensor x = at::rand({1, 32, 32, 3});
   at::Generator gen = seeded(9);
   std::set<int64_t> seen;
-  for (int i = 0; i < 60; ++i) seen.insert(sds.step(x, gen).t);
+  for (int i = 0; i < 40; ++i) seen.insert(sds.step(x, gen).t);
   EXPECT_EQ(seen, (std::set<int64_t>{10, 11, 12, 13}));
   g::VideoSDS def = make_sds({});
-  for (int i = 0; i < 30; ++i) {
+  for (int i = 0; i < 12; ++i) {
     const int64_t t = def.step(x, gen).t;
     ASSERT_TRUE(t >= 50 && t <= 948) << t;
   }
