@@ -1,5 +1,5 @@
 // One optimisation step of `aniclipart animate` on the CPU: the tiny text-to-video fixture with the
-// official video settings (24 frames, 256², 2 loops → 6 poses, PointMLP, ARAP, skeleton loss), and the
+// official video settings (24 frames, 256² or 64², 2 loops → 6 poses, PointMLP, ARAP, skeleton loss), and the
 // same step with a stand-in image loss (parameters → ARAP → render → backward only). Reports seconds
 // per step and the process's peak RSS.
 #include <ATen/ATen.h>
@@ -53,7 +53,8 @@ animate::AnimateOptions official() {
 }
 
 void run_steps(benchmark::State& state, const animate::GuidanceFn& g) {
-  const animate::AnimateOptions o = official();
+  animate::AnimateOptions o = official();
+  o.render_size = state.range(0);
   const animate::AnimateProblem p = animate::make_problem(dog(), o);
   animate::AnimationOptimizer opt(p, o);
   opt.step(g);  // warm-up
@@ -62,6 +63,7 @@ void run_steps(benchmark::State& state, const animate::GuidanceFn& g) {
                                                      benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
   state.counters["peak_rss_MiB"] = peak_rss_mib();
   state.counters["points"] = static_cast<double>(p.layout.point_count);
+  state.counters["render_px"] = static_cast<double>(o.render_size);
 }
 
 void BM_AnimateStepTinyT2V(benchmark::State& state) {
@@ -87,6 +89,7 @@ void BM_AnimateStepWithoutModel(benchmark::State& state) {
 
 }  // namespace
 
-BENCHMARK(BM_AnimateStepWithoutModel)->Unit(benchmark::kMillisecond)->Iterations(5);
-BENCHMARK(BM_AnimateStepTinyT2V)->Unit(benchmark::kMillisecond)->Iterations(5);
+// Argument: the render size (256 = official; 64 = the CI test's size, 8×8 latents).
+BENCHMARK(BM_AnimateStepWithoutModel)->Arg(256)->Arg(64)->Unit(benchmark::kMillisecond)->Iterations(5);
+BENCHMARK(BM_AnimateStepTinyT2V)->Arg(64)->Arg(256)->Unit(benchmark::kMillisecond)->Iterations(5);
 BENCHMARK_MAIN();

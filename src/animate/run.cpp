@@ -135,9 +135,8 @@ std::string require_t2v_model(const std::string& spec) {
       const std::string what = e.what();
       if (first_error.empty() && what.find("model not found") == std::string::npos) first_error = what;
       // resolve_model lists where it looked in its message; keep our own list as well.
-      if (c.empty()) looked.push_back(std::string("$ANICLIPART_MODEL = ") + (env ? env : ""));
-      else std::error_code dir_ec;
-      looked.push_back(c + (fs::is_directory(c, dir_ec) ? "" : " (as a directory and in the Hugging Face cache)"));
+      const std::string what_looked = c.empty() ? std::string("$ANICLIPART_MODEL = ") + (env ? env : "") : c;
+      looked.push_back(what_looked + " (as a directory, then as a Hugging Face repo id in the cache)");
     }
   }
   auto where = [&] {
@@ -148,7 +147,7 @@ std::string require_t2v_model(const std::string& spec) {
     else if (const char* h2 = std::getenv("HF_HOME")) cache = std::string(h2) + "/hub";
     else if (const char* x = std::getenv("XDG_CACHE_HOME")) cache = std::string(x) + "/huggingface/hub";
     else if (const char* home = std::getenv("HOME")) cache = std::string(home) + "/.cache/huggingface/hub";
-    if (!cache.empty()) s += "\n  (the standard Hugging Face cache here is " + cache + ")";
+    if (!cache.empty()) s += "\n  (the Hugging Face cache searched: " + cache + ")";
     return s;
   };
   if (found.empty())
@@ -164,7 +163,7 @@ std::string require_t2v_model(const std::string& spec) {
   if (!missing.empty()) {
     std::string list;
     for (const auto& m : missing) list += "\n  " + m;
-    throw input_error(found, str_cat("incomplete text-to-video model (found via ", how, "): missing ", missing.size(),
+    throw input_error(found, str_cat("incomplete text-to-video model (", how, "): missing ", missing.size(),
                                      " file(s):", list, "\n", where(), "\n", obtain_text()));
   }
   return found;
