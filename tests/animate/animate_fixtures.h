@@ -9,6 +9,7 @@
 #include "aniclipart/anim/rigged.h"
 #include "aniclipart/animate/optimize.h"
 #include "aniclipart/rig/keypoint_files.h"
+#include "aniclipart/rig/layers.h"
 #include "aniclipart/rig/rig.h"
 #include "aniclipart/rig/rig_json.h"
 #include "aniclipart/svg/normalize.h"
@@ -34,6 +35,23 @@ inline anim::RiggedClipart rigged_dog() {
   o.max_area = 120;
   const rig::Rig r = rig::rig_scene(scene, o, &kp, {}, dog_svg());
   return anim::rigged_from_json(rig::rig_to_json(r, svg::write_svg(scene)), "dog rig");
+}
+
+/// The hand-made man rigged in two layers (body, right forearm) with his keypoints and skeleton.
+inline anim::RiggedClipart rigged_layered_man() {
+  const std::string base = aniclipart::test::data_path("rig/man");
+  const svg::Scene source = svg::read_svg_file(base + ".svg");
+  const svg::Scene scene = svg::normalize(source, svg::NormalizeOptions{});
+  const rig::KeypointFile kf = rig::read_keypoint_svg_file(base + "_keypoint.svg");
+  rig::KeypointInput kp;
+  kp.keypoints = rig::frame_to_canvas(kf.points, kf.view_x, kf.view_y, kf.view_width, kf.view_height, 256);
+  kp.bones = rig::read_skeleton_file(base + "_skeleton.txt", static_cast<int>(kp.keypoints.size()));
+  const std::vector<rig::LayerSpec> layers = rig::read_layer_json_file(
+      base + "_layer.json", static_cast<int>(scene.paths.size()), static_cast<int>(kp.keypoints.size()));
+  rig::RigOptions o;
+  o.max_area = 120;
+  const rig::Rig r = rig::rig_scene(scene, o, &kp, layers, base + ".svg");
+  return anim::rigged_from_json(rig::rig_to_json(r, svg::write_svg(scene)), "man rig");
 }
 
 /// Options for fast tests: 4 frames at 32², one loop, 3 steps.

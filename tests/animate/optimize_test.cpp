@@ -110,6 +110,18 @@ TEST(AnimationOptimizer, everyVariantTakesAStep) {
   }
 }
 
+TEST(AnimationOptimizer, layeredRigTakesAStep) {
+  const anim::RiggedClipart man = aniclipart::animate::test::rigged_layered_man();
+  ASSERT_EQ(man.rig.layers.size(), 2u);
+  const AnimateOptions o = small_options();
+  const AnimateProblem p = make_problem(man, o);
+  AnimationOptimizer opt(p, o);
+  const StepReport r = opt.step(image_guidance);
+  EXPECT_TRUE(std::isfinite(r.loss));
+  EXPECT_TRUE(all_finite_nonzero(opt.parameters()));
+  EXPECT_EQ(opt.current_scene_points().size(1), p.layout.point_count);
+}
+
 TEST(AnimationOptimizer, withoutTheMlpThePinnedStartNeverMoves) {
   AnimateOptions o = small_options();
   o.mlp = false;
