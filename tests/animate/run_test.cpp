@@ -156,3 +156,22 @@ TEST(resume_run, folderWithoutARunIsBadInput) {
     EXPECT_EQ(e.exit_code(), 2);
   }
 }
+
+TEST(start_run, xclipLossAblationReachesTheParameters) {
+  AnimateOptions o = e2e_options();
+  o.loss = LossKind::XCLIP;
+  o.xclip_model = aniclipart::test::shared_path("fixtures/tiny-xclip");
+  o.steps = 1;
+  o.preview_every = 0;
+  o.formats = {"gif"};
+  RunControl c = quiet();
+  double grad = 0, loss = -1;
+  c.on_step = [&](const StepReport& r, const AnimationOptimizer&) {
+    grad = r.param_grad_norm;
+    loss = r.guidance;
+  };
+  const RunResult r = start_run(o, scratch("xclip"), c);
+  EXPECT_TRUE(r.complete);
+  EXPECT_GT(grad, 0);
+  EXPECT_TRUE(loss >= 0 && loss <= 2) << loss;  // 1 − cos
+}
