@@ -135,6 +135,8 @@ void validate_animation(const Animation& a, const std::string& file) {
       if (t.dim() != 3 || t.size(0) != q || t.size(1) != p || t.size(2) != 2) throw shape_error(str_cat("[", q, ", ", p, ", 2]"));
       if (a.deformation != DeformMethod::None)
         throw input_error(file, "trajectories of kind \"points\" need deformation \"none\"");
+      if (rig::is_bitmap_rig(r))
+        throw input_error(file, "a bitmap (PNG) rig has no path points: trajectories of kind \"points\" need an SVG rig");
       break;
     }
   }

@@ -133,6 +133,10 @@ std::vector<at::Tensor> deform_layers(const Deformer& d, const at::Tensor& keypo
 }
 
 at::Tensor layer_vertices_to_scene_points(const Deformer& d, const std::vector<at::Tensor>& layer_vertices) {
+  if (d.scene_order.numel() == 0) {  // a bitmap rig: no bound points
+    const int64_t q = layer_vertices.empty() ? 0 : layer_vertices[0].size(0);
+    return at::zeros({q, 0, 2}, at::kDouble);
+  }
   return deform::warp_layered(layer_vertices, d.faces, d.binding).index_select(1, d.scene_order);
 }
 

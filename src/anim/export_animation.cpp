@@ -126,6 +126,10 @@ std::vector<std::string> export_animation(const Playback& p, const std::string& 
   const double fps = o.fps ? *o.fps : p.anim.fps;
   if (!(fps > 0) || !std::isfinite(fps)) throw usage_error(str_cat("fps must be a positive number, got ", fps));
   const std::optional<svg::Rgba> background = o.override_background ? o.background : p.anim.background;
+  if (is_vector_format(format) && rig::is_bitmap_rig(p.rigged.rig))
+    throw input_error(path, str_cat("cannot write ", export_format_name(format),
+                                    ": the animation is of a bitmap (PNG) clipart, which has no vector paths; "
+                                    "use gif, mp4, webp, png or sprite, or animate an SVG"));
   if (is_vector_format(format)) {
     vector_anim::VectorAnimation va;
     va.frames = frame_scenes(p);

@@ -16,6 +16,12 @@ RiggedClipart make_rigged(const rig::Rig& rig, const std::string& scene_svg, con
   RiggedClipart out;
   out.rig = rig;
   out.scene_svg = scene_svg;
+  if (rig::is_bitmap_rig(rig)) {  // a texture carried by the mesh: no paths, no bindings
+    out.scene.width = rig.width, out.scene.height = rig.height;
+    out.scene_order = at::zeros({0}, at::kLong);
+    out.rig_json = rig::rig_to_json(rig, "");
+    return out;
+  }
   if (scene_svg.empty()) throw input_error(file, "the rig has no \"scene_svg\" (the normalized scene with its paints)");
   out.scene = svg::read_svg_string(scene_svg, file + " (scene_svg)");
   if (rig.contour_path.size() != rig.contours.size())

@@ -5,6 +5,8 @@
 
 #include "aniclipart/motion/loop_schedule.h"
 
+#include <limits>
+
 namespace aniclipart::eval {
 
 std::vector<PointRun> scene_runs(const svg::Scene& scene) {
@@ -34,6 +36,17 @@ MotionMetrics animation_motion_metrics(const anim::Playback& p) {
     case anim::TrajectoryKind::Poses:
     case anim::TrajectoryKind::Frames: m.motion_vibrancy = motion_vibrancy_polyline(p.pose_keypoints); break;
     case anim::TrajectoryKind::Points: m.motion_vibrancy = motion_vibrancy_polyline(p.pose_points); break;
+  }
+  if (rig::is_bitmap_rig(p.rigged.rig)) {
+    // No control points: temporal consistency over the deformed mesh vertices of every layer; the
+    // curvature-based geometric deviation is undefined (NaN).
+    std::vector<at::Tensor> layers;
+    for (const auto& v : p.pose_layer_vertices) layers.push_back(motion::expand_to_frames(v, p.schedule));
+    const at::Tensor verts = at::cat(layers, 1);
+    m.points = verts.size(1);
+    m.temporal_consistency = temporal_consistency(verts);
+    m.geometric_deviation = std::numeric_limits<double>::quiet_NaN();
+    return m;
   }
   m.temporal_consistency = temporal_consistency(frames);
   m.geometric_deviation = geometric_deviation(frames, scene_runs(p.rigged.scene));

@@ -98,5 +98,33 @@ TEST(Playback, PointsKindNeedsNoMesh) {
   EXPECT_FALSE(frame_keypoints(p).defined());
 }
 
+TEST(Playback, BitmapRigsRenderByTextureWarpAndRefuseVectorScenes) {
+  const RiggedClipart& r = testing::bitmap_dancer();
+  Animation a;
+  a.width = r.rig.width, a.height = r.rig.height;
+  a.frames = 4, a.loop_count = 1;
+  a.background.reset();
+  const at::Tensor kp = rest_keypoints(r.rig);
+  a.trajectory = at::stack({kp, kp, kp + 5.0, kp + 10.0}, 1);
+  a.rig_json = r.rig_json;
+  const Playback p = play(a);
+  const auto frames = render_frames(p, 256, 256, std::nullopt);
+  ASSERT_EQ(frames.size(), 4u);
+  // Frame 0 is the rest pose: the texture warp gives the image back (bilinear at texel centres).
+  const imageio::ImageRgba8& src = testing::dancer_image();
+  // Compared premultiplied (straight colour means nothing where alpha rounds to 0).
+  double diff = 0, worst = 0;
+  for (size_t i = 0; i < src.pixels.size(); ++i) {
+    const size_t a = i - i % 4 + 3;
+    const double s = i % 4 == 3 ? src.pixels[i] : src.pixels[i] * src.pixels[a] / 255.0;
+    const double o = i % 4 == 3 ? frames[0].pixels[i] : frames[0].pixels[i] * frames[0].pixels[a] / 255.0;
+    diff += std::abs(s - o), worst = std::max(worst, std::abs(s - o));
+  }
+  EXPECT_LT(diff / src.pixels.size(), 0.05) << "mean abs difference in 1/255";
+  EXPECT_LE(worst, 1.0) << "max abs difference in 1/255 (8-bit rounding of straight colour)";
+  EXPECT_NE(frames[0].pixels, frames[1].pixels);  // pose 1 has moved
+  EXPECT_THROW(frame_scenes(p), Error);
+}
+
 }  // namespace
 }  // namespace aniclipart::anim

@@ -27,7 +27,9 @@ struct RiggedClipart {
 /// refer to paths the scene does not have.
 RiggedClipart rigged_from_json(const std::string& rig_json, const std::string& file);
 
-/// The bound scene of `rig` for the normalized scene `scene_svg` (see RiggedClipart::scene).
+/// The bound scene of `rig` for the normalized scene `scene_svg` (see RiggedClipart::scene). A
+/// bitmap rig (rig::is_bitmap_rig) has no paths: its scene is empty (canvas size only) and
+/// `scene_svg` is ignored.
 /// Throws input_error(file, …) on a mismatch between the rig and the scene.
 RiggedClipart make_rigged(const rig::Rig& rig, const std::string& scene_svg, const std::string& file);
 

@@ -14,6 +14,8 @@ std::vector<PointRun> scene_runs(const svg::Scene& scene);
 ///    pseudo-trajectories through the Q unique poses in time order; frames → through the N frames;
 ///    points (no deformation) → pseudo-trajectories of every path point through the Q poses;
 ///  - temporal consistency and geometric deviation over the N video frames' path control points.
+///  Bitmap rigs (no paths): temporal consistency over the deformed mesh vertices; geometric
+///  deviation NaN.
 MotionMetrics animation_motion_metrics(const anim::Playback& playback);
 
 }  // namespace aniclipart::eval
