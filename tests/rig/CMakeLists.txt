@@ -35,5 +35,11 @@ if(TARGET aniclipart::svg AND TARGET aniclipart::deform)
       DEPS aniclipart::rig aniclipart::svg aniclipart::deform aniclipart::raster aniclipart::imageio CLI11::CLI11
            nlohmann_json::nlohmann_json)
     target_include_directories(rig_bitmap_cli_tests PRIVATE ${PROJECT_SOURCE_DIR}/apps/cli)
+    # The pose command may play through the anim module (and write frames through video) when built.
+    foreach(m anim video)
+      if(TARGET aniclipart::${m})
+        target_link_libraries(rig_bitmap_cli_tests PRIVATE aniclipart::${m})
+      endif()
+    endforeach()
   endif()
 endif()
