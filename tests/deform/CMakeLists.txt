@@ -7,11 +7,12 @@ if(TARGET aniclipart::motion)
 endif()
 aniclipart_add_test(deform_tests SOURCES ${deform_test_sources} DEPS ${deform_test_deps})
 target_include_directories(deform_tests PRIVATE ${PROJECT_SOURCE_DIR}/src/deform)
-if(TARGET aniclipart::rig AND TARGET aniclipart::svg AND TARGET aniclipart::raster AND TARGET aniclipart::imageio)
+if(TARGET aniclipart::anim AND TARGET aniclipart::video)
   # The pose command (and the rig command that makes its input), driven through CLI11.
   aniclipart_add_test(deform_cli_tests
     SOURCES cli_pose_test.cpp ${PROJECT_SOURCE_DIR}/apps/cli/command_pose.cpp ${PROJECT_SOURCE_DIR}/apps/cli/command_rig.cpp
-    DEPS aniclipart::deform aniclipart::rig aniclipart::svg aniclipart::raster aniclipart::imageio CLI11::CLI11
+    DEPS aniclipart::anim aniclipart::video aniclipart::deform aniclipart::rig aniclipart::svg aniclipart::raster
+         aniclipart::imageio CLI11::CLI11
          nlohmann_json::nlohmann_json)
   target_include_directories(deform_cli_tests PRIVATE ${PROJECT_SOURCE_DIR}/apps/cli)
 endif()
