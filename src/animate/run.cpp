@@ -392,7 +392,17 @@ RunResult start_run(const AnimateOptions& options, const std::string& out_dir, c
   if (ec) throw input_error(out_dir, "cannot create the output folder: " + ec.message());
   const std::string rig_json = make_rig_json(options);
   core::write_file_atomic(join(dir, "rig.json"), rig_json);
-  core::write_file_atomic(join(dir, "config.json"), options_to_json(options));
+  // Absolute input paths, so that --resume works from any working directory (a Hugging Face repo id
+  // stays as it is).
+  AnimateOptions stored = options;
+  auto absolute = [](std::string& path) {
+    std::error_code e;
+    if (!path.empty() && path != "auto" && fs::exists(path, e)) path = fs::absolute(path, e).lexically_normal().string();
+  };
+  for (std::string* p : {&stored.input, &stored.model, &stored.xclip_model, &stored.rig.rig, &stored.rig.keypoints,
+                         &stored.rig.pose, &stored.rig.skeleton, &stored.rig.layers})
+    absolute(*p);
+  core::write_file_atomic(join(dir, "config.json"), options_to_json(stored));
   return optimise_folder(dir, control);
 }
 
