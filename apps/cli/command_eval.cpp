@@ -1,6 +1,7 @@
-// `aniclipart eval motion anim.json… [--json]`: the paper's vector metrics (motion vibrancy,
-// temporal consistency, geometric deviation) of one or more animation files, or of every
-// anim.json under a folder of runs, as one table.
+// `aniclipart eval anim.json… --prompt "…" --clip DIR --xclip DIR [--json] [--size 224]`: the paper's five
+// evaluation numbers (CLIP visual identity, X-CLIP text–video alignment, motion vibrancy, temporal
+// consistency, geometric deviation), and `aniclipart eval motion anim.json… [--json]`: the vector metrics
+// only. Both take animation files or folders of runs (every anim.json below) and print one table.
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
@@ -10,6 +11,7 @@
 #include <filesystem>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -17,6 +19,7 @@
 #include "aniclipart/anim/playback.h"
 #include "aniclipart/core/error.h"
 #include "aniclipart/eval/animation_metrics.h"
+#include "aniclipart/eval/clip_scores.h"
 #include "commands.h"
 
 namespace aniclipart::cli {
@@ -76,17 +79,127 @@ void run_eval_motion(const EvalMotionArgs& a) {
                 metrics[i].temporal_consistency, metrics[i].geometric_deviation);
 }
 
+struct EvalArgs {
+  std::vector<std::string> inputs;
+  std::string prompt, clip, xclip, xclip_text = "conditioned";
+  int size = 224;
+  bool json = false;
+};
+
+// The prompt of an animation: --prompt, else its settings' "prompt" (written by `aniclipart animate`).
+std::string animation_prompt(const anim::Animation& an, const std::string& given) {
+  if (!given.empty()) return given;
+  const nlohmann::json s = nlohmann::json::parse(an.settings_json, nullptr, /*allow_exceptions=*/false);
+  if (s.is_object() && s.contains("prompt") && s["prompt"].is_string()) return s["prompt"].get<std::string>();
+  return "";
+}
+
+nlohmann::json number_or_null(double v) { return std::isnan(v) ? nlohmann::json(nullptr) : nlohmann::json(v); }
+
+std::string cell(double v, int width, int precision) {
+  char buf[64];
+  if (std::isnan(v)) std::snprintf(buf, sizeof buf, "%*s", width, "-");
+  else std::snprintf(buf, sizeof buf, "%*.*f", width, precision, v);
+  return buf;
+}
+
+void run_eval(const EvalArgs& a) {
+  if (a.inputs.empty()) throw usage_error("eval: give anim.json files or folders of runs (or use `eval motion`)");
+  eval::XClipText which = eval::XClipText::Conditioned;
+  if (a.xclip_text == "plain") which = eval::XClipText::Plain;
+  else if (a.xclip_text != "conditioned")
+    throw usage_error("--xclip-text must be conditioned or plain, got '" + a.xclip_text + "'");
+  const std::vector<std::string> files = animation_files(a.inputs);
+  // Models first, so that a bad folder fails before any work.
+  std::unique_ptr<eval::ClipScorer> clip;
+  std::unique_ptr<eval::XClipScorer> xclip;
+  if (!a.clip.empty()) clip = std::make_unique<eval::ClipScorer>(eval::load_clip_scorer(a.clip));
+  if (!a.xclip.empty()) xclip = std::make_unique<eval::XClipScorer>(eval::load_xclip_scorer(a.xclip));
+
+  nlohmann::json rows = nlohmann::json::array();
+  struct Row {
+    double identity, alignment;
+    eval::MotionMetrics m;
+  };
+  std::vector<Row> table;
+  for (const auto& f : files) {
+    const anim::Animation an = anim::read_animation(f);
+    const anim::Playback pb = anim::play(an, f);
+    Row r{NAN, NAN, eval::animation_motion_metrics(pb)};
+    const std::string prompt = animation_prompt(an, a.prompt);
+    if (clip || xclip) {
+      const std::vector<imageio::ImageRgba8> frames = anim::render_frames(pb, a.size, a.size, std::nullopt);
+      if (clip) r.identity = eval::visual_identity(clip->model, clip->processor, frames);
+      if (xclip) {
+        if (prompt.empty())
+          throw input_error(f, "no prompt for the X-CLIP alignment: pass --prompt (the animation's settings have none)");
+        r.alignment = eval::text_video_alignment(xclip->model, xclip->tokenizer, xclip->processor, frames, prompt, which);
+      }
+    }
+    table.push_back(r);
+    rows.push_back({{"file", f},
+                    {"prompt", prompt.empty() ? nlohmann::json(nullptr) : nlohmann::json(prompt)},
+                    {"clip_identity", number_or_null(r.identity)},
+                    {"xclip_alignment", number_or_null(r.alignment)},
+                    {"motion_vibrancy", r.m.motion_vibrancy},
+                    {"temporal_consistency", r.m.temporal_consistency},
+                    {"geometric_deviation", number_or_null(r.m.geometric_deviation)},
+                    {"frames", r.m.frames},
+                    {"keypoints", r.m.keypoints},
+                    {"points", r.m.points}});
+  }
+  if (a.json) {
+    std::cout << (rows.size() == 1 ? rows[0] : rows).dump(2) << "\n";
+    return;
+  }
+  // One row per run; the first column as wide as the longest path ("↑"/"↓" are 3 bytes, 1 column).
+  int name_w = 9;
+  for (const auto& f : files) name_w = std::max(name_w, static_cast<int>(f.size()));
+  std::printf("%-*s %16s %17s %17s %23s %23s\n", name_w, "animation", "CLIP identity↑", "X-CLIP align.↑",
+              "vibrancy (px)↑", "temporal cons. (px)↓", "geom. dev. (rad/px)↓");
+  for (size_t i = 0; i < files.size(); ++i) {
+    const Row& r = table[i];
+    std::printf("%-*s %s %s %s %s %s\n", name_w, files[i].c_str(), cell(r.identity, 14, 4).c_str(),
+                cell(r.alignment, 15, 4).c_str(), cell(r.m.motion_vibrancy, 15, 4).c_str(),
+                cell(r.m.temporal_consistency, 21, 4).c_str(), cell(r.m.geometric_deviation, 21, 6).c_str());
+  }
+}
+
 }  // namespace
 
 void add_eval_command(CLI::App& app) {
-  CLI::App* cmd = app.add_subcommand("eval", "evaluate animations (vector motion metrics; CLIP / X-CLIP scores)");
-  cmd->require_subcommand(1);
+  CLI::App* cmd = app.add_subcommand(
+      "eval", "evaluate animations: CLIP visual identity, X-CLIP text-video alignment and the vector motion metrics");
+  cmd->require_subcommand(0, 1);
+  auto args = std::make_shared<EvalArgs>();
+  cmd->add_option("anim", args->inputs, "anim.json files, or folders of runs (every anim.json below; one table)");
+  cmd->add_option("--prompt", args->prompt, "the text prompt (default: the \"prompt\" of each animation's settings)");
+  cmd->add_option("--clip", args->clip,
+                  "CLIP ViT-B/32 folder (openai/clip-vit-base-patch32: config.json, model.safetensors, "
+                  "preprocessor_config.json) for the visual identity");
+  cmd->add_option("--xclip", args->xclip,
+                  "X-CLIP B/32 folder (microsoft/xclip-base-patch32: config.json, model.safetensors, "
+                  "preprocessor_config.json, vocab.json, merges.txt) for the text-video alignment");
+  cmd->add_option("--size", args->size, "render size of the frames in pixels (square, canvas scaled to fit)")
+      ->check(CLI::Range(8, 4096))
+      ->capture_default_str();
+  cmd->add_option("--xclip-text", args->xclip_text,
+                  "X-CLIP text embedding: conditioned (the model's video-conditioned prompts) | plain (get_text_features)")
+      ->capture_default_str();
+  cmd->add_flag("--json", args->json, "print JSON (an object for one animation, else an array) instead of a table");
   auto margs = std::make_shared<EvalMotionArgs>();
   CLI::App* motion = cmd->add_subcommand(
       "motion", "motion vibrancy, temporal consistency and geometric deviation (the paper's vector metrics)");
   motion->add_option("anim", margs->inputs, "anim.json files, or folders of runs (every anim.json below)")->required();
   motion->add_flag("--json", margs->json, "print JSON instead of a table");
   motion->callback([margs] { run_eval_motion(*margs); });
+  cmd->callback([args, motion] {
+    if (motion->parsed()) {
+      if (!args->inputs.empty()) throw usage_error("eval motion: put the animation files after `motion`");
+      return;
+    }
+    run_eval(*args);
+  });
 }
 
 }  // namespace aniclipart::cli

@@ -144,6 +144,12 @@ TEST(xclip_pixel_values, samples_frames_uniformly) {
   EXPECT_EQ(guidance::xclip_frame_indices(7, 4), (std::vector<int64_t>{0, 2, 4, 6}));
   const at::Tensor want = clip_pixel_values({frames[0], frames[2], frames[4], frames[6]}, s.processor);
   EXPECT_TRUE(at::equal(px[0], want));
+  // Four frames of a 4-frame model are the video itself: close to VideoMAEImageProcessor's pixel values.
+  const at::Tensor ref = f.tensor("pixel_values")[0];  // [4, 3, 32, 32]
+  const at::Tensor own = xclip_pixel_values({frames[0], frames[1], frames[2], frames[3]}, 4, s.processor)[0];
+  const double e = (own.to(at::kDouble) - ref.to(at::kDouble)).abs().max().item<double>();
+  std::printf("X-CLIP pixel_values max-abs vs VideoMAEImageProcessor: %.4g\n", e);
+  EXPECT_LT(e, 0.05);
 }
 
 TEST(text_video_alignment, equals_the_xclip_cosine_by_hand) {
