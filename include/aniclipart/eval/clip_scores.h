@@ -24,7 +24,9 @@ at::Tensor frames_on_white(const std::vector<imageio::ImageRgba8>& frames);
 
 /// CLIP pixel values of RGBA8 frames: composited on white, then models::preprocess_images (resize the
 /// shortest side to shortest_edge with antialiased bicubic like PIL, rounded to 8 bits; centre crop;
-/// /255; normalise). #N frames → #N by 3 by crop_h by crop_w float32 (CPU).
+/// /255; normalise). #N frames → #N by 3 by crop_h by crop_w float32 (CPU). Not bit-exact to PIL: max-abs
+/// difference 0.015 (normalised units) against CLIPImageProcessor on the tiny-clip fixture, 0.0175 against
+/// VideoMAEImageProcessor (bilinear) on tiny-xclip.
 at::Tensor clip_pixel_values(const std::vector<imageio::ImageRgba8>& frames, const models::ImageProcessorConfig& c);
 
 /// CLIP cosine similarity between the first frame's image embedding and each frame's:
