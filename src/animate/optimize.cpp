@@ -20,6 +20,7 @@
 #include "aniclipart/motion/bezier.h"
 #include "aniclipart/motion/trajectories.h"
 #include "aniclipart/raster/render.h"
+#include "aniclipart/raster/warp_texture.h"
 
 namespace aniclipart::animate {
 namespace {
@@ -53,20 +54,40 @@ AnimateProblem make_problem(const anim::RiggedClipart& rigged, const AnimateOpti
   ro.width = ro.height = static_cast<int>(o.render_size);
   p.scale_x = static_cast<double>(o.render_size) / rigged.rig.width;
   p.scale_y = static_cast<double>(o.render_size) / rigged.rig.height;
-  ro.view = svg::Affine{p.scale_x, 0, 0, p.scale_y, 0, 0};
-  p.layout = raster::make_layout(rigged.scene, ro);
-  p.colors = raster::layer_colors(rigged.scene, p.layout, at::kFloat);
   p.schedule = motion::loop_schedule(o.frames, o.loop_count);
   p.pose_times = motion::pose_times_tensor(p.schedule, at::TensorOptions().dtype(at::kDouble));
   p.rest_keypoints = anim::rest_keypoints(rigged.rig);
+  p.bones = rigged.rig.bones;
+  if (rig::is_bitmap_rig(rigged.rig)) {
+    if (p.method == anim::DeformMethod::None)
+      throw input_error(file, "deformation \"none\" moves path points, and a bitmap (PNG) clipart has none: "
+                              "use arap or lbs");
+    if (std::abs(p.scale_x - p.scale_y) > 1e-12)
+      throw input_error(file, "a bitmap rig needs a square canvas to render at --render-size");
+    p.bitmap = true;
+    p.bitmap_mesh = rig::bitmap_mesh(rigged.rig, at::kFloat, p.scale_x);
+    p.rest_points = p.bitmap_mesh.rest_vertices;
+    return p;
+  }
+  ro.view = svg::Affine{p.scale_x, 0, 0, p.scale_y, 0, 0};
+  p.layout = raster::make_layout(rigged.scene, ro);
+  p.colors = raster::layer_colors(rigged.scene, p.layout, at::kFloat);
   p.rest_points = anim::rest_scene_points(rigged);
   ANICLIPART_CHECK(p.rest_points.size(0) == p.layout.point_count, "bound scene has ", p.rest_points.size(0),
                    " points but its layout ", p.layout.point_count);
-  p.bones = rigged.rig.bones;
   return p;
 }
 
 at::Tensor render_poses(const AnimateProblem& p, const at::Tensor& scene_points) {
+  if (p.bitmap) {
+    const rig::BitmapMesh& b = p.bitmap_mesh;
+    ANICLIPART_CHECK(scene_points.dim() == 3 && scene_points.size(2) == 2 &&
+                         scene_points.size(1) == b.rest_vertices.size(0),
+                     "mesh vertices must be #Q by ", b.rest_vertices.size(0), " by 2, got ", scene_points.sizes());
+    const at::Tensor rgba = raster::warp_texture(b.texture, b.rest_vertices, b.faces,
+                                                 scene_points.to(at::kCPU, at::kFloat).contiguous(), b.options);
+    return rgba.narrow(3, 0, 3) + (1.0 - rgba.narrow(3, 3, 1));
+  }
   ANICLIPART_CHECK(scene_points.dim() == 3 && scene_points.size(2) == 2 && scene_points.size(1) == p.layout.point_count,
                    "scene points must be #Q by ", p.layout.point_count, " by 2, got ", scene_points.sizes());
   const at::Tensor scale = at::tensor({p.scale_x, p.scale_y}, scene_points.options());
@@ -110,6 +131,7 @@ struct AnimationOptimizer::Impl {
     if (kind == ParamKind::Points) return v.reshape({rows, cols, 2});
     const at::Tensor kp = keypoints_from(v);
     if (keypoints) *keypoints = kp;
+    if (problem.bitmap) return anim::deform_layers(problem.deformer, kp).at(0);  // the mesh carries the texture
     return anim::deform_scene_points(problem.deformer, kp);
   }
 };

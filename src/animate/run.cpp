@@ -18,6 +18,7 @@
 #include "aniclipart/guidance/augment.h"
 #include "aniclipart/guidance/video_sds.h"
 #include "aniclipart/guidance/xclip_loss.h"
+#include "aniclipart/imageio/png.h"
 #include "aniclipart/models/io/model_resolve.h"
 #include "aniclipart/models/pipeline/text_to_video.h"
 #include "aniclipart/rig/keypoint_files.h"
@@ -241,10 +242,35 @@ std::string make_rig_json(const AnimateOptions& o) {
     anim::rigged_from_json(text, a.rig);  // validates (and needs its scene_svg)
     return text;
   }
-  const std::string ext = fs::path(o.input).extension().string();
-  if (ext == ".png" || ext == ".PNG")
-    throw input_error(o.input, "PNG input is not supported by this build yet: vectorise the image to SVG first "
-                               "(e.g. with potrace or vtracer) and pass the SVG");
+  if (imageio::is_png_file(o.input)) {  // bitmap clipart: rigged from its alpha, animated by texture warp
+    // (Subdivision splits path segments at mesh edges: nothing to split in a bitmap.)
+    if (!a.layers.empty()) throw input_error(o.input, "--layers needs vector paths; a PNG is rigged as one layer");
+    const imageio::ImageRgba8 image = imageio::read_png(o.input);
+    rig::RigOptions ro;
+    ro.rho = a.rho;
+    ro.min_angle = a.min_angle;
+    ro.max_area = a.max_area;
+    ro.bitmap_canvas = a.canvas;
+    rig::KeypointInput given;
+    bool have_given = false;
+    if (!a.keypoints.empty()) {
+      const rig::KeypointFile kf = rig::read_keypoint_svg_file(a.keypoints);
+      const double w = kf.view_width > 0 ? kf.view_width : image.width;
+      const double h = kf.view_height > 0 ? kf.view_height : image.height;
+      given.keypoints = rig::frame_to_canvas(kf.points, kf.view_x, kf.view_y, w, h, a.canvas);
+      have_given = true;
+    } else if (!a.pose.empty()) {
+      const rig::Pose13 pose = rig::read_coco_pose_file(a.pose);
+      given.keypoints = rig::frame_to_canvas(pose.points, 0, 0, image.width, image.height, a.canvas);
+      given.bones = pose.bones;
+      have_given = true;
+    }
+    if (!a.skeleton.empty()) {
+      if (!have_given) throw usage_error("--skeleton needs --keypoints or --pose (automatic rigs make their own bones)");
+      given.bones = rig::read_skeleton_file(a.skeleton, static_cast<int>(given.keypoints.size()));
+    }
+    return rig::rig_to_json(rig::rig_bitmap(image, ro, have_given ? &given : nullptr, o.input));
+  }
   const svg::Scene source = svg::read_svg_file(o.input);
   svg::NormalizeOptions no;
   no.canvas_size = a.canvas;
@@ -290,6 +316,10 @@ void write_exports(const anim::Animation& a, const fs::path& dir, const std::vec
   const anim::Playback pb = anim::play(a, join(dir, "anim.json"));
   for (const auto& f : formats) {
     const anim::ExportFormat format = anim::parse_export_format(f);
+    if (rig::is_bitmap_rig(pb.rigged.rig) && anim::is_vector_format(format)) {
+      std::fprintf(stderr, "animate: skipping %s: a bitmap (PNG) clipart has no vector paths\n", f.c_str());
+      continue;
+    }
     const std::string name = output_name(f);
     fs::path path = dir / name;
     if (name.back() == '/') fs::create_directories(path);

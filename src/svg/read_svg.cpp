@@ -45,6 +45,9 @@ Scene read_svg_file(const std::string& path, const ReadOptions& options) {
   if (text.empty()) throw input_error(path, "the file is empty, not an SVG document");
   if (text.size() >= 2 && static_cast<unsigned char>(text[0]) == 0x1f && static_cast<unsigned char>(text[1]) == 0x8b)
     throw input_error(path, "gzip-compressed SVG (.svgz) is not supported: decompress it first");
+  if (text.compare(0, 8, "\x89PNG\r\n\x1a\n") == 0)
+    throw input_error(path, "this is a PNG image, not an SVG document (rig and animate take PNG clipart; this "
+                            "command needs vector paths)");
   return read_svg_string(text, path, options);
 }
 

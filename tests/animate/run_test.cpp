@@ -10,8 +10,13 @@
 #include <csignal>
 #include <filesystem>
 
+#include "aniclipart/anim/animation.h"
 #include "aniclipart/core/atomic_file.h"
 #include "aniclipart/core/error.h"
+#include "aniclipart/imageio/png.h"
+#include "aniclipart/raster/render.h"
+#include "aniclipart/rig/rig_json.h"
+#include "aniclipart/svg/read_svg.h"
 #include "animate/animate_fixtures.h"
 
 namespace fs = std::filesystem;
@@ -174,4 +179,39 @@ TEST(start_run, xclipLossAblationReachesTheParameters) {
   EXPECT_TRUE(r.complete);
   EXPECT_GT(grad, 0);
   EXPECT_TRUE(loss >= 0 && loss <= 2) << loss;  // 1 − cos
+}
+
+TEST(start_run, bitmapClipartAnimatesByTextureWarp) {
+  // The dog rendered to a PNG, rigged from its alpha (automatic keypoints), animated with the tiny
+  // model; vector formats are skipped (a bitmap has no paths), raster ones written.
+  const std::string dir = scratch("bitmap");
+  fs::create_directories(dir);
+  const svg::Scene s = svg::read_svg_file(aniclipart::animate::test::dog_svg());
+  const at::Tensor rgba = raster::to_straight_rgba8(raster::render_scene(s, raster::fit_options(s, 128, 128))).contiguous();
+  imageio::ImageRgba8 img;
+  img.width = static_cast<int>(rgba.size(1)), img.height = static_cast<int>(rgba.size(0));
+  img.pixels.assign(rgba.data_ptr<uint8_t>(), rgba.data_ptr<uint8_t>() + rgba.numel());
+  const std::string png = (fs::path(dir) / "dog.png").string();
+  imageio::write_png(png, img);
+  AnimateOptions o = e2e_options();
+  o.input = png;
+  o.rig.keypoints.clear();
+  o.rig.skeleton.clear();
+  o.steps = 2;
+  o.preview_every = 0;
+  const std::string out = (fs::path(dir) / "run").string();
+  RunControl c = quiet();
+  double grad = 0;
+  c.on_step = [&](const StepReport& r, const AnimationOptimizer&) {
+    EXPECT_TRUE(std::isfinite(r.loss));
+    grad += r.param_grad_norm;
+  };
+  const RunResult r = start_run(o, out, c);
+  EXPECT_TRUE(r.complete);
+  EXPECT_GT(grad, 0) << "no gradient reached the trajectory parameters through the texture warp";
+  EXPECT_TRUE(fs::is_regular_file(fs::path(out) / "anim.json"));
+  EXPECT_TRUE(fs::is_regular_file(fs::path(out) / "animation.gif"));
+  EXPECT_FALSE(fs::exists(fs::path(out) / "animation.svg"));
+  const anim::Animation a = anim::read_animation((fs::path(out) / "anim.json").string());
+  EXPECT_TRUE(rig::is_bitmap_rig(rig::rig_from_json(a.rig_json)));
 }

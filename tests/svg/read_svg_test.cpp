@@ -295,6 +295,14 @@ TEST(read_svg_file, missing_file_and_directory_name_the_file) {
   }
 }
 
+TEST(read_svg_file, a_png_is_named_as_such) {
+  const std::string png = aniclipart::test::temp_dir() + "/aniclipart_read_svg_a_png.svg";
+  std::ofstream(png, std::ios::binary) << std::string("\x89PNG\r\n\x1a\n\0\0\0\rIHDR", 16);
+  const std::string msg = error_of([&] { read_svg_file(png); });
+  EXPECT_EQ(msg.rfind(png, 0), 0u) << msg;
+  EXPECT_NE(msg.find("PNG image, not an SVG"), std::string::npos) << msg;
+}
+
 TEST(read_svg_file, reads_the_test_data) {
   const Scene s = read_svg_file(aniclipart::test::data_path("svg/shapes.svg"));
   EXPECT_EQ(s.width, 64);

@@ -18,6 +18,7 @@
 
 #include "aniclipart/anim/animation.h"
 #include "aniclipart/anim/deformer.h"
+#include "aniclipart/rig/bitmap.h"
 #include "aniclipart/anim/rigged.h"
 #include "aniclipart/animate/animate_options.h"
 #include "aniclipart/motion/loop_schedule.h"
@@ -56,6 +57,8 @@ struct AnimateProblem {
   at::Tensor rest_keypoints;           ///< #K by 2 float64
   at::Tensor rest_points;              ///< #P by 2 float64, bound-scene order
   std::vector<std::array<int, 2>> bones;
+  bool bitmap = false;                 ///< a bitmap (PNG) rig: frames are the texture warped by layer 0's mesh
+  rig::BitmapMesh bitmap_mesh;         ///< bitmap rigs: texture, rest vertices, faces, render_size placement
 };
 
 /// Builds the problem. Throws input_error(file, …) if the rig cannot be deformed (naming the layer),
@@ -64,7 +67,9 @@ AnimateProblem make_problem(const anim::RiggedClipart& rigged, const AnimateOpti
                             const std::string& file = "");
 
 /// Renders per-pose scene points (#Q by #P by 2, canvas pixels, any floating dtype, differentiable) to
-/// #Q by R by R by 3 float32 RGB composited over white, differentiable w.r.t. the points.
+/// #Q by R by R by 3 float32 RGB composited over white, differentiable w.r.t. the points. For bitmap
+/// rigs the "scene points" are layer 0's deformed mesh vertices (#Q by #V by 2) and the frames the
+/// texture carried through them (raster::warp_texture).
 at::Tensor render_poses(const AnimateProblem& problem, const at::Tensor& scene_points);
 
 /// One step's numbers.
