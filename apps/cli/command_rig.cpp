@@ -2,8 +2,6 @@
 // PNG (with alpha) → a bitmap rig.json (keypoints, bones, one mesh, the image itself).
 #include <CLI/CLI.hpp>
 
-#include <algorithm>
-#include <cctype>
 #include <cstdio>
 #include <filesystem>
 #include <string>
@@ -15,10 +13,8 @@
 #include "aniclipart/rig/layers.h"
 #include "aniclipart/rig/overlay.h"
 #include "aniclipart/rig/rig.h"
+#include "aniclipart/rig/rig_input.h"
 #include "aniclipart/rig/rig_json.h"
-#include "aniclipart/svg/normalize.h"
-#include "aniclipart/svg/read_svg.h"
-#include "aniclipart/svg/write_svg.h"
 #include "commands.h"
 
 namespace aniclipart::cli {
@@ -31,101 +27,25 @@ struct RigArgs {
   bool subdivide = false;
 };
 
-// A PNG input (by its magic bytes, or its extension when unreadable): rigged from its alpha channel.
-bool is_png_input(const std::string& path) {
-  if (imageio::is_png_file(path)) return true;
-  const std::filesystem::path ext = std::filesystem::path(path).extension();
-  std::string e = ext.string();
-  std::transform(e.begin(), e.end(), e.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  return e == ".png";
-}
-
-void run_rig_png(const RigArgs& a) {
-  // Options that only make sense for vector paths.
-  const char* vector_only = !a.layers.empty()            ? "--layers"
-                            : a.subdivide                 ? "--subdivide"
-                            : !a.overlay.empty()          ? "--overlay"
-                            : !a.export_layers.empty()    ? "--export-layers"
-                                                          : nullptr;
-  if (vector_only)
-    throw input_error(a.input, str_cat(vector_only, " needs an SVG input; a PNG is rigged as one bitmap layer"));
-  const imageio::ImageRgba8 image = imageio::read_png(a.input);
-  rig::RigOptions o;
-  o.rho = a.rho;
-  o.min_angle = a.min_angle;
-  o.max_area = a.max_area;
-  o.bitmap_canvas = a.canvas;
-  rig::KeypointInput given;
-  bool have_given = false;
-  if (!a.keypoints.empty()) {
-    // Keypoint files in image pixels (or their own viewBox), mapped onto the canvas as the image is.
-    const rig::KeypointFile kf = rig::read_keypoint_svg_file(a.keypoints);
-    const double w = kf.view_width > 0 ? kf.view_width : image.width;
-    const double h = kf.view_height > 0 ? kf.view_height : image.height;
-    given.keypoints = rig::frame_to_canvas(kf.points, kf.view_x, kf.view_y, w, h, a.canvas);
-    have_given = true;
-  } else if (!a.pose.empty()) {
-    const rig::Pose13 pose = rig::read_coco_pose_file(a.pose);
-    given.keypoints = rig::frame_to_canvas(pose.points, 0, 0, image.width, image.height, a.canvas);
-    given.bones = pose.bones;
-    have_given = true;
-  }
-  if (!a.skeleton.empty()) {
-    if (!have_given) throw usage_error("--skeleton needs --keypoints (automatic rigs make their own bones)");
-    given.bones = rig::read_skeleton_file(a.skeleton, static_cast<int>(given.keypoints.size()));
-  }
-  const rig::Rig r = rig::rig_bitmap(image, o, have_given ? &given : nullptr, a.input);
-  rig::write_rig_json(a.output, r);
-  if (!a.export_keypoints.empty())
-    core::write_file_atomic(a.export_keypoints, rig::keypoint_svg_string(r.keypoints, r.width, r.height));
-  if (!a.export_skeleton.empty()) core::write_file_atomic(a.export_skeleton, rig::skeleton_string(r.bones));
-  std::fprintf(stderr, "rig: bitmap %dx%d, %zu keypoints, %zu bones, %zu vertices, %zu triangles\n", image.width,
-               image.height, r.keypoints.size(), r.bones.size(), r.layers[0].mesh.vertices.size(),
-               r.layers[0].mesh.triangles.size());
-  for (const auto& w : r.warnings) std::fprintf(stderr, "rig: warning: %s\n", w.c_str());
-}
-
 void run_rig(const RigArgs& a) {
-  if (is_png_input(a.input)) return run_rig_png(a);
-  const svg::Scene source = svg::read_svg_file(a.input);
-  svg::NormalizeOptions no;
-  no.canvas_size = a.canvas;
-  const svg::Scene scene = svg::normalize(source, no);
-  rig::RigOptions o;
-  o.rho = a.rho;
-  o.min_angle = a.min_angle;
-  o.max_area = a.max_area;
+  const bool png = rig::is_png_input(a.input);
+  if (png) {  // options that only make sense for vector paths
+    const char* vector_only = !a.layers.empty()         ? "--layers"
+                              : a.subdivide              ? "--subdivide"
+                              : !a.overlay.empty()       ? "--overlay"
+                              : !a.export_layers.empty() ? "--export-layers"
+                                                         : nullptr;
+    if (vector_only)
+      throw input_error(a.input, str_cat(vector_only, " needs an SVG input; a PNG is rigged as one bitmap layer"));
+  }
+  rig::RigInputOptions o;
+  o.keypoints = a.keypoints, o.pose = a.pose, o.skeleton = a.skeleton, o.layers = a.layers;
+  o.rho = a.rho, o.min_angle = a.min_angle, o.max_area = a.max_area, o.canvas = a.canvas;
   o.subdivide = a.subdivide;
-  rig::KeypointInput given;
-  bool have_given = false;
-  if (!a.keypoints.empty()) {
-    const rig::KeypointFile kf = rig::read_keypoint_svg_file(a.keypoints);
-    const double w = kf.view_width > 0 ? kf.view_width : source.width;
-    const double h = kf.view_height > 0 ? kf.view_height : source.height;
-    given.keypoints = rig::frame_to_canvas(kf.points, kf.view_x, kf.view_y, w, h, a.canvas);
-    have_given = true;
-  } else if (!a.pose.empty()) {
-    const rig::Pose13 pose = rig::read_coco_pose_file(a.pose);
-    given.keypoints = rig::frame_to_canvas(pose.points, 0, 0, source.width, source.height, a.canvas);
-    given.bones = pose.bones;
-    have_given = true;
-  }
-  if (!a.skeleton.empty()) {
-    if (!have_given) throw usage_error("--skeleton needs --keypoints (automatic rigs make their own bones)");
-    given.bones = rig::read_skeleton_file(a.skeleton, static_cast<int>(given.keypoints.size()));
-  }
-  std::vector<rig::LayerSpec> layers;
-  if (a.layers == "auto") {
-    layers = rig::layers_from_groups(scene);
-  } else if (!a.layers.empty()) {
-    layers = rig::read_layer_json_file(a.layers, static_cast<int>(scene.paths.size()),
-                                       have_given ? static_cast<int>(given.keypoints.size()) : -1);
-    if (!have_given)
-      for (auto& l : layers) l.keypoint_indices.clear();
-  }
-  const rig::Rig r = rig::rig_scene(scene, o, have_given ? &given : nullptr, layers, a.input);
-  rig::write_rig_json(a.output, r, svg::write_svg(scene));
-  if (!a.overlay.empty()) imageio::write_png(a.overlay, rig::render_rig_overlay(scene, r, a.overlay_scale));
+  const rig::RiggedInput in = rig::rig_input_file(a.input, o);
+  const rig::Rig& r = in.rig;
+  rig::write_rig_json(a.output, r, in.scene_svg);
+  if (!a.overlay.empty()) imageio::write_png(a.overlay, rig::render_rig_overlay(in.scene, r, a.overlay_scale));
   if (!a.export_keypoints.empty())
     core::write_file_atomic(a.export_keypoints, rig::keypoint_svg_string(r.keypoints, r.width, r.height));
   if (!a.export_skeleton.empty()) core::write_file_atomic(a.export_skeleton, rig::skeleton_string(r.bones));
@@ -133,6 +53,13 @@ void run_rig(const RigArgs& a) {
     std::vector<rig::LayerSpec> out;
     for (const auto& l : r.layers) out.push_back({l.name, l.paths, l.keypoint_indices});
     core::write_file_atomic(a.export_layers, rig::layer_json_string(out));
+  }
+  if (png) {
+    std::fprintf(stderr, "rig: bitmap %dx%d, %zu keypoints, %zu bones, %zu vertices, %zu triangles\n", in.image_width,
+                 in.image_height, r.keypoints.size(), r.bones.size(), r.layers[0].mesh.vertices.size(),
+                 r.layers[0].mesh.triangles.size());
+    for (const auto& w : r.warnings) std::fprintf(stderr, "rig: warning: %s\n", w.c_str());
+    return;
   }
   size_t verts = 0, tris = 0;
   for (const auto& l : r.layers) verts += l.mesh.vertices.size(), tris += l.mesh.triangles.size();

@@ -18,16 +18,11 @@
 #include "aniclipart/guidance/augment.h"
 #include "aniclipart/guidance/video_sds.h"
 #include "aniclipart/guidance/xclip_loss.h"
-#include "aniclipart/imageio/png.h"
 #include "aniclipart/models/io/model_resolve.h"
 #include "aniclipart/models/pipeline/text_to_video.h"
-#include "aniclipart/rig/keypoint_files.h"
-#include "aniclipart/rig/layers.h"
 #include "aniclipart/rig/rig.h"
+#include "aniclipart/rig/rig_input.h"
 #include "aniclipart/rig/rig_json.h"
-#include "aniclipart/svg/normalize.h"
-#include "aniclipart/svg/read_svg.h"
-#include "aniclipart/svg/write_svg.h"
 
 namespace fs = std::filesystem;
 
@@ -242,73 +237,12 @@ std::string make_rig_json(const AnimateOptions& o) {
     anim::rigged_from_json(text, a.rig);  // validates (and needs its scene_svg)
     return text;
   }
-  if (imageio::is_png_file(o.input)) {  // bitmap clipart: rigged from its alpha, animated by texture warp
-    // (Subdivision splits path segments at mesh edges: nothing to split in a bitmap.)
-    if (!a.layers.empty()) throw input_error(o.input, "--layers needs vector paths; a PNG is rigged as one layer");
-    const imageio::ImageRgba8 image = imageio::read_png(o.input);
-    rig::RigOptions ro;
-    ro.rho = a.rho;
-    ro.min_angle = a.min_angle;
-    ro.max_area = a.max_area;
-    ro.bitmap_canvas = a.canvas;
-    rig::KeypointInput given;
-    bool have_given = false;
-    if (!a.keypoints.empty()) {
-      const rig::KeypointFile kf = rig::read_keypoint_svg_file(a.keypoints);
-      const double w = kf.view_width > 0 ? kf.view_width : image.width;
-      const double h = kf.view_height > 0 ? kf.view_height : image.height;
-      given.keypoints = rig::frame_to_canvas(kf.points, kf.view_x, kf.view_y, w, h, a.canvas);
-      have_given = true;
-    } else if (!a.pose.empty()) {
-      const rig::Pose13 pose = rig::read_coco_pose_file(a.pose);
-      given.keypoints = rig::frame_to_canvas(pose.points, 0, 0, image.width, image.height, a.canvas);
-      given.bones = pose.bones;
-      have_given = true;
-    }
-    if (!a.skeleton.empty()) {
-      if (!have_given) throw usage_error("--skeleton needs --keypoints or --pose (automatic rigs make their own bones)");
-      given.bones = rig::read_skeleton_file(a.skeleton, static_cast<int>(given.keypoints.size()));
-    }
-    return rig::rig_to_json(rig::rig_bitmap(image, ro, have_given ? &given : nullptr, o.input));
-  }
-  const svg::Scene source = svg::read_svg_file(o.input);
-  svg::NormalizeOptions no;
-  no.canvas_size = a.canvas;
-  const svg::Scene scene = svg::normalize(source, no);
-  rig::RigOptions ro;
-  ro.rho = a.rho;
-  ro.min_angle = a.min_angle;
-  ro.max_area = a.max_area;
-  ro.subdivide = a.subdivide;
-  rig::KeypointInput given;
-  bool have_given = false;
-  if (!a.keypoints.empty()) {
-    const rig::KeypointFile kf = rig::read_keypoint_svg_file(a.keypoints);
-    const double w = kf.view_width > 0 ? kf.view_width : source.width;
-    const double h = kf.view_height > 0 ? kf.view_height : source.height;
-    given.keypoints = rig::frame_to_canvas(kf.points, kf.view_x, kf.view_y, w, h, a.canvas);
-    have_given = true;
-  } else if (!a.pose.empty()) {
-    const rig::Pose13 pose = rig::read_coco_pose_file(a.pose);
-    given.keypoints = rig::frame_to_canvas(pose.points, 0, 0, source.width, source.height, a.canvas);
-    given.bones = pose.bones;
-    have_given = true;
-  }
-  if (!a.skeleton.empty()) {
-    if (!have_given) throw usage_error("--skeleton needs --keypoints or --pose (automatic rigs make their own bones)");
-    given.bones = rig::read_skeleton_file(a.skeleton, static_cast<int>(given.keypoints.size()));
-  }
-  std::vector<rig::LayerSpec> layers;
-  if (a.layers == "auto") {
-    layers = rig::layers_from_groups(scene);
-  } else if (!a.layers.empty()) {
-    layers = rig::read_layer_json_file(a.layers, static_cast<int>(scene.paths.size()),
-                                       have_given ? static_cast<int>(given.keypoints.size()) : -1);
-    if (!have_given)
-      for (auto& l : layers) l.keypoint_indices.clear();
-  }
-  const rig::Rig r = rig::rig_scene(scene, ro, have_given ? &given : nullptr, layers, o.input);
-  return rig::rig_to_json(r, svg::write_svg(scene));
+  rig::RigInputOptions ro;
+  ro.keypoints = a.keypoints, ro.pose = a.pose, ro.skeleton = a.skeleton, ro.layers = a.layers;
+  ro.rho = a.rho, ro.min_angle = a.min_angle, ro.max_area = a.max_area, ro.canvas = a.canvas;
+  ro.subdivide = a.subdivide;  // ignored for a PNG (bitmap clipart: rigged from its alpha, one layer)
+  const rig::RiggedInput in = rig::rig_input_file(o.input, ro);
+  return rig::rig_to_json(in.rig, in.scene_svg);
 }
 
 void write_exports(const anim::Animation& a, const fs::path& dir, const std::vector<std::string>& formats,

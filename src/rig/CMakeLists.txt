@@ -18,6 +18,7 @@ aniclipart_add_module(rig
     rig_json.cpp
     overlay.cpp
     bitmap.cpp
+    rig_input.cpp
   PUBLIC_DEPS aniclipart::core aniclipart::raster aniclipart::imageio
   PRIVATE_DEPS ${_rig_svg_dep} CGAL::CGAL ${OpenCV_LIBS} nlohmann_json::nlohmann_json pugixml::pugixml)
 target_include_directories(aniclipart_rig SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
