@@ -73,9 +73,13 @@ void run_eval_motion(const EvalMotionArgs& a) {
     std::cout << (rows.size() == 1 ? rows[0] : rows).dump(2) << "\n";
     return;
   }
-  std::printf("%-40s %16s %20s %20s\n", "animation", "vibrancy (px)↑", "temporal cons. (px)↓", "geom. dev. (rad/px)↓");
+  // "↑"/"↓" are 3 bytes but 1 column: header widths are 2 more than the number columns.
+  int name_w = 9;
+  for (const auto& f : files) name_w = std::max(name_w, static_cast<int>(f.size()));
+  std::printf("%-*s %18s %22s %22s\n", name_w, "animation", "vibrancy (px)↑", "temporal cons. (px)↓",
+              "geom. dev. (rad/px)↓");
   for (size_t i = 0; i < files.size(); ++i)
-    std::printf("%-40s %16.4f %20.4f %20.6f\n", files[i].c_str(), metrics[i].motion_vibrancy,
+    std::printf("%-*s %16.4f %20.4f %20.6f\n", name_w, files[i].c_str(), metrics[i].motion_vibrancy,
                 metrics[i].temporal_consistency, metrics[i].geometric_deviation);
 }
 
