@@ -9,6 +9,7 @@
 #include <string>
 
 #include "support/cli_runner.h"
+#include "sway_animation.h"
 
 namespace fs = std::filesystem;
 using aniclipart::test::CliRun;
@@ -17,36 +18,13 @@ namespace {
 
 CliRun run(const std::string& args) { return aniclipart::test::run_cli(ANICLIPART_CLI, args); }
 
-std::string dancer() { return std::string(ANICLIPART_SOURCE_DIR) + "/examples/clipart/dancer.svg"; }
-
 std::string models() {
   return " --clip " + aniclipart::test::shared_path("fixtures/tiny-clip") + " --xclip " +
          aniclipart::test::shared_path("fixtures/tiny-xclip");
 }
 
-// rig.json of the dancer (once per folder), then `pose --anim` with keypoints swaying by `amplitude`
-// (0: every frame the rest pose) over 6 frames → d/name/anim.json.
 fs::path make_animation(const fs::path& d, const std::string& name, double amplitude) {
-  if (!fs::exists(d / "rig.json")) {
-    const CliRun r = run("rig " + dancer() + " -o " + (d / "rig.json").string());
-    EXPECT_EQ(r.code, 0) << r.err;
-  }
-  const nlohmann::json rig = nlohmann::json::parse(aniclipart::test::slurp(d / "rig.json"));
-  nlohmann::json frames = nlohmann::json::array();
-  for (int f = 0; f < 6; ++f) {
-    nlohmann::json kps = nlohmann::json::array();
-    for (const auto& k : rig["keypoints"]) {
-      const double x = k[0], y = k[1];
-      kps.push_back({x + amplitude * std::sin(2 * M_PI * f / 6) * (200 - y), y});
-    }
-    frames.push_back(kps);
-  }
-  fs::create_directories(d / name);
-  std::ofstream(d / name / "poses.json") << nlohmann::json{{"frames", frames}}.dump();
-  const CliRun r = run("pose " + (d / "rig.json").string() + " --poses " + (d / name / "poses.json").string() +
-                       " --anim " + (d / name / "anim.json").string());
-  EXPECT_EQ(r.code, 0) << r.err;
-  return d / name / "anim.json";
+  return aniclipart::test::make_sway_animation(d, name, amplitude);
 }
 
 nlohmann::json eval_json(const std::string& args) {

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "support/cli_runner.h"
+#include "sway_animation.h"
 
 namespace fs = std::filesystem;
 using aniclipart::test::CliRun;
@@ -16,29 +17,8 @@ namespace {
 
 CliRun run(const std::string& args) { return aniclipart::test::run_cli(ANICLIPART_CLI, args); }
 
-std::string dancer() { return std::string(ANICLIPART_SOURCE_DIR) + "/examples/clipart/dancer.svg"; }
-
-// rig.json of the dancer and a poses.json that sways every keypoint (6 frames), then anim.json.
-fs::path make_animation(const fs::path& d) {
-  CliRun r = run("rig " + dancer() + " -o " + (d / "rig.json").string());
-  EXPECT_EQ(r.code, 0) << r.err;
-  const nlohmann::json rig = nlohmann::json::parse(aniclipart::test::slurp(d / "rig.json"));
-  nlohmann::json frames = nlohmann::json::array();
-  for (int f = 0; f < 6; ++f) {
-    nlohmann::json kps = nlohmann::json::array();
-    for (const auto& k : rig["keypoints"]) {
-      const double x = k[0], y = k[1];
-      const double s = std::sin(2 * M_PI * f / 6) * (200 - y) * 0.05;
-      kps.push_back({x + s, y});
-    }
-    frames.push_back(kps);
-  }
-  std::ofstream(d / "poses.json") << nlohmann::json{{"frames", frames}}.dump();
-  r = run("pose " + (d / "rig.json").string() + " --poses " + (d / "poses.json").string() + " --anim " +
-          (d / "anim.json").string() + " --fps 12");
-  EXPECT_EQ(r.code, 0) << r.err;
-  return d / "anim.json";
-}
+// The dancer swaying over 6 frames at 12 fps (sway_animation.h): d/sway/anim.json.
+fs::path make_animation(const fs::path& d) { return aniclipart::test::make_sway_animation(d, "sway", 0.05, "--fps 12"); }
 
 TEST(export_cli, pose_makes_an_animation_file_from_keypoints) {
   const fs::path d = aniclipart::test::scratch_dir("export_cli");

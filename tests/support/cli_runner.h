@@ -1,9 +1,10 @@
 // Running the aniclipart binary from tests: exit code, stderr, stdout, and a scratch folder per test
-// (CTest runs tests in parallel, so every name includes the test's own name).
+// (CTest runs tests in parallel, so every name includes the test's own name and process id).
 #pragma once
 
 #include <gtest/gtest.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <cstdlib>
 #include <filesystem>
@@ -20,10 +21,11 @@ struct CliRun {
   std::string out, err;
 };
 
-/// "<suite>_<name>" of the running test (unique per test).
+/// "<suite>_<name>_<pid>" of the running test: unique per test, and per process, so two test runs
+/// at the same time (two checkouts) do not share scratch files.
 inline std::string current_test_id() {
   const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-  return std::string(info->test_suite_name()) + "_" + info->name();
+  return std::string(info->test_suite_name()) + "_" + info->name() + "_" + std::to_string(::getpid());
 }
 
 inline std::string slurp(const std::filesystem::path& p) {
