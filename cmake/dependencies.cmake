@@ -18,6 +18,37 @@ else()
   set(ANICLIPART_HAVE_CUDA OFF)
 endif()
 
+# CUDA kernels (the rasterizer's): built when LibTorch has CUDA and a CUDA compiler is found
+# (ANICLIPART_WITH_CUDA). Without a CUDA LibTorch but with nvcc, the device code is still compiled
+# (not linked) as a check, so a break in it shows on machines without a GPU.
+option(ANICLIPART_CUDA "Build the CUDA kernels when LibTorch has CUDA and nvcc is found" ON)
+option(ANICLIPART_CUDA_COMPILE_CHECK "Without a CUDA LibTorch, still compile the CUDA kernels when nvcc is found" ON)
+set(ANICLIPART_WITH_CUDA OFF)
+set(ANICLIPART_CUDA_CHECK_ONLY OFF)
+if(ANICLIPART_CUDA AND (ANICLIPART_HAVE_CUDA OR ANICLIPART_CUDA_COMPILE_CHECK))
+  include(CheckLanguage)
+  check_language(CUDA)
+  if(CMAKE_CUDA_COMPILER)
+    if(NOT DEFINED CMAKE_CUDA_ARCHITECTURES)
+      if(ANICLIPART_HAVE_CUDA AND CMAKE_VERSION VERSION_GREATER_EQUAL 3.24)
+        set(CMAKE_CUDA_ARCHITECTURES native)  # the GPU of the build machine
+      else()
+        set(CMAKE_CUDA_ARCHITECTURES 80 90)
+      endif()
+    endif()
+    enable_language(CUDA)
+    set(CMAKE_CUDA_STANDARD 17)
+    set(CMAKE_CUDA_STANDARD_REQUIRED ON)
+    find_package(CUDAToolkit REQUIRED)
+    if(ANICLIPART_HAVE_CUDA)
+      set(ANICLIPART_WITH_CUDA ON)
+    else()
+      set(ANICLIPART_CUDA_CHECK_ONLY ON)
+    endif()
+  endif()
+endif()
+message(STATUS "aniclipart: CUDA kernels ${ANICLIPART_WITH_CUDA} (compile check only: ${ANICLIPART_CUDA_CHECK_ONLY})")
+
 # One precompiled header for the LibTorch-heavy targets (ATen is most of the compile time).
 add_library(aniclipart_torch_pch STATIC ${PROJECT_SOURCE_DIR}/cmake/pch_stub.cpp)
 target_link_libraries(aniclipart_torch_pch PUBLIC aniclipart_torch)

@@ -19,6 +19,7 @@
 #include "aniclipart/models/io/safetensors.h"
 #include "aniclipart/motion/bezier.h"
 #include "aniclipart/motion/trajectories.h"
+#include "aniclipart/raster/rasterize.h"
 #include "aniclipart/raster/render.h"
 #include "aniclipart/raster/warp_texture.h"
 
@@ -91,8 +92,11 @@ at::Tensor render_poses(const AnimateProblem& p, const at::Tensor& scene_points)
   ANICLIPART_CHECK(scene_points.dim() == 3 && scene_points.size(2) == 2 && scene_points.size(1) == p.layout.point_count,
                    "scene points must be #Q by ", p.layout.point_count, " by 2, got ", scene_points.sizes());
   const at::Tensor scale = at::tensor({p.scale_x, p.scale_y}, scene_points.options());
-  const at::Tensor pts = (scene_points * scale).to(at::kCPU, at::kFloat).contiguous();
-  const at::Tensor rgba = raster::rasterize(p.layout, pts, p.colors);  // Q, R, R, 4 premultiplied
+  // CUDA points render on their GPU when this build has the CUDA rasterizer, else on the CPU.
+  const bool on_gpu = scene_points.is_cuda() && raster::has_cuda_kernels();
+  const at::Device device = on_gpu ? scene_points.device() : at::Device(at::kCPU);
+  const at::Tensor pts = (scene_points * scale).to(device, at::kFloat).contiguous();
+  const at::Tensor rgba = raster::rasterize(p.layout, pts, p.colors.to(device));  // Q, R, R, 4 premultiplied
   return rgba.narrow(3, 0, 3) + (1.0 - rgba.narrow(3, 3, 1));
 }
 
@@ -222,7 +226,10 @@ StepReport AnimationOptimizer::step(const GuidanceFn& guidance) {
   const at::Tensor v = m.value(gen);
   at::Tensor keypoints;
   const at::Tensor points = m.scene_points_from(v, &keypoints);
-  const at::Tensor poses_rgb = render_poses(m.problem, points);
+  // With --device cuda and a build with the CUDA rasterizer the poses render on the GPU, where the
+  // guidance needs the frames anyway (the trajectories, MLP and ARAP stay on the CPU: they are small).
+  const bool gpu_render = o.device == "cuda" && raster::has_cuda_kernels() && !m.problem.bitmap;
+  const at::Tensor poses_rgb = render_poses(m.problem, gpu_render ? points.to(at::kCUDA) : points);
   const at::Tensor frames = motion::expand_to_frames(poses_rgb, m.problem.schedule);
   const GuidanceTerms g = guidance(frames, gen);
   ANICLIPART_CHECK(g.loss.defined() && g.loss.numel() == 1, "the guidance returned no scalar loss");

@@ -18,6 +18,23 @@
 
 namespace aniclipart::raster {
 
+/// How cover is added into a grid cell: a plain `+=` (one thread per grid: the CPU kernels) or an
+/// atomic add (many edges of one grid at once: the CUDA kernels).
+struct PlainAdd {
+  template <typename T>
+  ANICLIPART_HD static void add(T* p, T v) { *p += v; }
+};
+struct AtomicAdd {
+  template <typename T>
+  ANICLIPART_HD static void add(T* p, T v) {
+#ifdef __CUDA_ARCH__
+    atomicAdd(p, v);
+#else
+    *p += v;
+#endif
+  }
+};
+
 /// Bbox-local accumulation buffer: `acc` holds h rows of (w + 1) values (one carry column).
 template <typename T>
 struct CoverageGrid {
@@ -25,18 +42,18 @@ struct CoverageGrid {
   int x0, y0, w, h;
 };
 
-template <typename T>
+template <typename T, typename Add = PlainAdd>
 ANICLIPART_HD inline void add_cell(T* row, int w, int cx, T dy, T f) {
   if (cx < 0) {
-    row[0] += dy;
+    Add::add(row, dy);
   } else if (cx < w) {
-    row[cx] += dy * (T(1) - f);
-    row[cx + 1] += dy * f;
+    Add::add(row + cx, dy * (T(1) - f));
+    Add::add(row + cx + 1, dy * f);
   }
 }
 
 /// Adds one row piece from x = xa to x = xb (grid-local), of signed height dy, to `row`.
-template <typename T>
+template <typename T, typename Add = PlainAdd>
 ANICLIPART_HD inline void accumulate_row_piece(T* row, int w, T xa, T xb, T dy) {
   const T xl = xa < xb ? xa : xb, xr = xa < xb ? xb : xa;
   if (xl >= T(w)) return;
@@ -45,28 +62,28 @@ ANICLIPART_HD inline void accumulate_row_piece(T* row, int w, T xa, T xb, T dy) 
   if (span <= T(0) || std::floor(xr) == cl || span < T(1e-9)) {
     const T xm = (xa + xb) * T(0.5);
     const T c = std::floor(xm);
-    add_cell(row, w, static_cast<int>(c < T(-1) ? T(-1) : c), dy, xm - c);
+    add_cell<T, Add>(row, w, static_cast<int>(c < T(-1) ? T(-1) : c), dy, xm - c);
     return;
   }
   const T inv = dy / span;
   T start = xl;
   if (start < T(0)) {  // the part left of the grid covers cell 0 entirely
     const T end = xr < T(0) ? xr : T(0);
-    row[0] += (end - start) * inv;
+    Add::add(row, (end - start) * inv);
     start = end;
     if (start >= xr) return;
   }
   int c = static_cast<int>(std::floor(start));
   while (start < xr && c < w) {
     const T end = std::min(xr, T(c + 1));
-    if (end > start) add_cell(row, w, c, (end - start) * inv, (start + end) * T(0.5) - T(c));
+    if (end > start) add_cell<T, Add>(row, w, c, (end - start) * inv, (start + end) * T(0.5) - T(c));
     start = end;
     ++c;
   }
 }
 
 /// Accumulates the edge a→b (absolute pixel coordinates) into the grid.
-template <typename T>
+template <typename T, typename Add = PlainAdd>
 ANICLIPART_HD inline void accumulate_edge(const CoverageGrid<T>& g, T ax, T ay, T bx, T by) {
   ax -= T(g.x0);
   bx -= T(g.x0);
@@ -89,7 +106,7 @@ ANICLIPART_HD inline void accumulate_edge(const CoverageGrid<T>& g, T ax, T ay, 
     const T ya = std::max(ys, T(r)), yb = std::min(ye, T(r + 1));
     if (!(yb > ya)) continue;
     const T xa = ax + (ya - ay) * dxdy, xb = ax + (yb - ay) * dxdy;
-    accumulate_row_piece(g.acc + static_cast<long>(r) * (g.w + 1), g.w, xa, xb, dir * (yb - ya));
+    accumulate_row_piece<T, Add>(g.acc + static_cast<long>(r) * (g.w + 1), g.w, xa, xb, dir * (yb - ya));
   }
 }
 
@@ -175,6 +192,27 @@ ANICLIPART_HD inline void walk_edge_cells(const CoverageGrid<T>& g, T ax, T ay, 
     if (sy <= sx) next_y += T(step_y);
     s = s_next;
   }
+}
+
+
+/// The exact boundary derivative of one polygon edge a→b (absolute pixel coordinates): given
+/// ∂L/∂W̄ per grid cell (`gw`, laid out like the grid's acc: h rows of w + 1), adds ∂L/∂a into
+/// grad[0..1] and ∂L/∂b into grad[2..3]. W̄ grows to the right of a downward edge; moving the edge
+/// along ν = (d_y, −d_x) shrinks it, linearly in the edge parameter s between the two ends.
+template <typename T>
+ANICLIPART_HD inline void edge_vertex_gradients(const CoverageGrid<T>& g, const T* gw, double ax, double ay,
+                                                double bx, double by, double grad[4]) {
+  const double nx = -(by - ay), ny = (bx - ax);
+  double ga = 0, gb = 0;
+  walk_edge_cells<T>(g, T(ax), T(ay), T(bx), T(by), [&](int cx, int cy, T s0, T s1) {
+    const double gq = static_cast<double>(gw[static_cast<long>(cy) * (g.w + 1) + cx]);
+    if (gq == 0) return;
+    const double q1 = 0.5 * (double(s1) * s1 - double(s0) * s0);
+    ga += gq * ((double(s1) - s0) - q1);
+    gb += gq * q1;
+  });
+  grad[0] += ga * nx, grad[1] += ga * ny;
+  grad[2] += gb * nx, grad[3] += gb * ny;
 }
 
 }  // namespace aniclipart::raster

@@ -45,7 +45,7 @@ std::vector<FlatVertex> flatten_span(const ContourSpan& span, const T* pts, doub
 
 template <typename T>
 LayerGeometry<T> build_layer_geometry(const RasterLayout& layout, const LayerSpec& layer, const T* points,
-                                      bool with_derivatives) {
+                                      bool with_derivatives, bool accumulate) {
   LayerGeometry<T> g;
   const auto& spans = layout.paths[layer.path];
   for (size_t ci = 0; ci < spans.size(); ++ci) {
@@ -121,6 +121,7 @@ LayerGeometry<T> build_layer_geometry(const RasterLayout& layout, const LayerSpe
     g.w = g.h = 0;
     return g;
   }
+  if (!accumulate) return g;
   g.wbar.assign(static_cast<size_t>(g.h) * (g.w + 1), T(0));
   CoverageGrid<T> grid{g.wbar.data(), g.x0, g.y0, g.w, g.h};
   for (const auto& poly : g.polys) {
@@ -134,9 +135,62 @@ LayerGeometry<T> build_layer_geometry(const RasterLayout& layout, const LayerSpe
   return g;
 }
 
+namespace {
+
+// Adds ∂L/∂(flattened vertex) into ∂L/∂(control points) through the Bernstein weights.
+template <typename T>
+inline void scatter_flat(const FlatVertex& v, double gx, double gy, T* grad_points) {
+  if (v.t == 0) {
+    grad_points[2 * v.c] += T(gx), grad_points[2 * v.c + 1] += T(gy);
+    return;
+  }
+  const double t = v.t, u = 1 - t;
+  const double b[4] = {u * u * u, 3 * u * u * t, 3 * u * t * t, t * t * t};
+  for (int k = 0; k < 4; ++k) {
+    grad_points[2 * (v.c + k)] += T(b[k] * gx);
+    grad_points[2 * (v.c + k) + 1] += T(b[k] * gy);
+  }
+}
+
+}  // namespace
+
+template <typename T>
+void scatter_polygon_gradients(const LayerSpec& layer, const LayerGeometry<T>& g,
+                               const std::vector<std::vector<Vec2>>& dv, T* grad_points) {
+  if (!layer.stroke) {
+    for (size_t k = 0; k < g.flat.size(); ++k)
+      for (size_t i = 0; i < g.flat[k].size(); ++i) scatter_flat(g.flat[k][i], dv[k][i].x, dv[k][i].y, grad_points);
+    return;
+  }
+  for (size_t k = 0; k < g.strokes.size(); ++k) {
+    const StrokePolygon& sp = g.strokes[k];
+    const auto& flat = g.flat[sp.contour];
+    for (size_t i = 0; i < sp.outline.vertices.size(); ++i) {
+      const auto& v = sp.outline.vertices[i];
+      const double gx = dv[k][i].x, gy = dv[k][i].y;
+      if (gx == 0 && gy == 0) continue;
+      for (int r = 0; r < 3; ++r) {
+        if (sp.flat_index[r] < 0) continue;
+        // ∂L/∂(dash point r) from the outline vertex's local derivatives.
+        const double dx = gx * v.x.d[2 * r] + gy * v.y.d[2 * r];
+        const double dy = gx * v.x.d[2 * r + 1] + gy * v.y.d[2 * r + 1];
+        const double u = sp.u[r];
+        scatter_flat(flat[sp.flat_index[r]], (1 - u) * dx, (1 - u) * dy, grad_points);
+        if (u != 0) scatter_flat(flat[sp.flat_next[r]], u * dx, u * dy, grad_points);
+      }
+    }
+  }
+}
+
+template void scatter_polygon_gradients<float>(const LayerSpec&, const LayerGeometry<float>&,
+                                               const std::vector<std::vector<Vec2>>&, float*);
+template void scatter_polygon_gradients<double>(const LayerSpec&, const LayerGeometry<double>&,
+                                                const std::vector<std::vector<Vec2>>&, double*);
 template std::vector<FlatVertex> flatten_span<float>(const ContourSpan&, const float*, double, int, bool, bool);
 template std::vector<FlatVertex> flatten_span<double>(const ContourSpan&, const double*, double, int, bool, bool);
-template LayerGeometry<float> build_layer_geometry<float>(const RasterLayout&, const LayerSpec&, const float*, bool);
-template LayerGeometry<double> build_layer_geometry<double>(const RasterLayout&, const LayerSpec&, const double*, bool);
+template LayerGeometry<float> build_layer_geometry<float>(const RasterLayout&, const LayerSpec&, const float*, bool,
+                                                         bool);
+template LayerGeometry<double> build_layer_geometry<double>(const RasterLayout&, const LayerSpec&, const double*,
+                                                           bool, bool);
 
 }  // namespace aniclipart::raster

@@ -35,9 +35,10 @@ struct LayerGeometry {
   std::vector<bool> flat_closed;
   std::vector<StrokePolygon> strokes;         ///< stroke layers only (built when derivatives are needed)
   std::vector<std::vector<svg::Vec2>> polys;  ///< the polygons to fill, values only
-  int x0 = 0, y0 = 0, w = 0, h = 0;           ///< coverage grid box (pixels)
+  int x0 = 0, y0 = 0, w = 0, h = 0;           ///< coverage grid box (pixels); 0 × 0 when nothing shows
   std::vector<T> wbar;                        ///< h rows of (w + 1): integrated winding number
-  bool empty() const { return wbar.empty(); }
+                                              ///< (left empty when the grid is accumulated elsewhere)
+  bool empty() const { return w <= 0 || h <= 0; }
 };
 
 /// Flattens the subpath `span` of the frame's points [N, 2] (output pixels) into FlatVertex
@@ -49,11 +50,20 @@ template <typename T>
 std::vector<FlatVertex> flatten_span(const ContourSpan& span, const T* points, double tolerance, int fixed_pieces,
                                      bool closed, bool dedupe);
 
-/// Builds the layer's polygons from the frame's points [N, 2] (output pixels) and accumulates its
-/// coverage grid. With `with_derivatives`, stroke outlines also carry their vertex derivatives.
+/// Builds the layer's polygons from the frame's points [N, 2] (output pixels) and its coverage grid
+/// box; with `accumulate`, also the grid itself (W̄). With `with_derivatives`, stroke outlines also
+/// carry their vertex derivatives.
 template <typename T>
 LayerGeometry<T> build_layer_geometry(const RasterLayout& layout, const LayerSpec& layer, const T* points,
-                                      bool with_derivatives);
+                                      bool with_derivatives, bool accumulate = true);
+
+/// Chain rule from the layer's polygon vertices back to the frame's control points: dv[p][i] is
+/// ∂L/∂(vertex i of polygon p) (as LayerGeometry::polys); adds into grad_points [N, 2]. Fill
+/// vertices go through the Bernstein weights of their flattening; stroke outline vertices first
+/// through their dash-point derivatives (built `with_derivatives`).
+template <typename T>
+void scatter_polygon_gradients(const LayerSpec& layer, const LayerGeometry<T>& geometry,
+                               const std::vector<std::vector<svg::Vec2>>& dv, T* grad_points);
 
 /// Coverage α = coverage_from_winding(W̄) and its slope dα/dW̄, for the layer's fill rule.
 template <typename T>

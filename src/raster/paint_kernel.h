@@ -1,28 +1,120 @@
 // Paint sampling at a pixel centre: solid colours and linear/radial gradients with pad, reflect and
 // repeat spreads. Colours are interpolated in straight sRGB between stops and returned premultiplied.
+//
+// PaintParams + sample_paint are framework-free plain data and math, shared by the CPU kernels and
+// the CUDA ones (the stop table lives in separate arrays so the struct can be copied to a device);
+// PaintSampler is the host-side owner of one paint with its stops.
 #pragma once
 
+#include <cmath>
 #include <vector>
 
-#include "aniclipart/svg/scene.h"
+#include "coverage_kernel.h"  // ANICLIPART_HD
+
+namespace aniclipart::svg {
+struct Paint;
+struct Affine;
+}  // namespace aniclipart::svg
 
 namespace aniclipart::raster {
 
-/// A paint prepared for sampling in output pixels.
-struct PaintSampler {
-  enum class Kind { Solid, Linear, Radial, Last } kind = Kind::Solid;
+/// One prepared paint, in output pixels. Plain data: copyable to a device as is.
+struct PaintParams {
+  enum Kind : int { Solid = 0, Linear = 1, Radial = 2, Last = 3 };
+  enum Spread : int { Pad = 0, Reflect = 1, Repeat = 2 };
+  int kind = Solid;
+  int spread = Pad;
   float solid[4] = {0, 0, 0, 0};  ///< premultiplied, Solid and Last (degenerate gradients)
-  svg::Affine inv;                ///< output pixels → gradient space
-  svg::Vec2 p0, d;                ///< linear: start and (end − start) / |end − start|²
-  svg::Vec2 focal, cd;            ///< radial: focal point and (centre − focal)
-  double fr = 0, dr = 0, a = 0;   ///< radial: focal radius, r − fr, |cd|² − dr²
-  svg::Spread spread = svg::Spread::Pad;
-  std::vector<float> offsets;     ///< stop offsets
-  std::vector<float> colors;      ///< straight RGBA per stop, 4 per stop
-  float opacity = 1;              ///< multiplies alpha
+  double inv[6] = {1, 0, 0, 1, 0, 0};  ///< output pixels → gradient space (SVG a b c d e f)
+  double p0x = 0, p0y = 0, dx = 0, dy = 0;  ///< linear: start and (end − start) / |end − start|²
+  double fx = 0, fy = 0, cdx = 0, cdy = 0;  ///< radial: focal point and (centre − focal)
+  double fr = 0, dr = 0, a = 0;            ///< radial: focal radius, r − fr, |cd|² − dr²
+  int stop_first = 0, stop_count = 0;      ///< the paint's stops in the stop table
+  float opacity = 1;                        ///< multiplies alpha
+};
+
+/// Premultiplied RGBA of `p` at output pixel coordinates (px, py) (pixel centres are at +0.5).
+/// offsets: the stop table's offsets, colors: its straight RGBA (4 per stop); `p` reads
+/// stops [stop_first, stop_first + stop_count).
+ANICLIPART_HD inline void sample_paint(const PaintParams& p, const float* offsets, const float* colors, double px,
+                                       double py, float out[4]) {
+  if (p.kind == PaintParams::Solid || p.kind == PaintParams::Last) {
+    for (int i = 0; i < 4; ++i) out[i] = p.solid[i];
+    return;
+  }
+  const double qx = p.inv[0] * px + p.inv[2] * py + p.inv[4], qy = p.inv[1] * px + p.inv[3] * py + p.inv[5];
+  double t;
+  if (p.kind == PaintParams::Linear) {
+    t = (qx - p.p0x) * p.dx + (qy - p.p0y) * p.dy;
+  } else {
+    // Solve |q − (f + t·cd)| = fr + t·dr for the largest t with a non-negative radius.
+    const double pdx = qx - p.fx, pdy = qy - p.fy;
+    const double b = pdx * p.cdx + pdy * p.cdy + p.fr * p.dr, c = pdx * pdx + pdy * pdy - p.fr * p.fr;
+    if (std::fabs(p.a) < 1e-12) {
+      t = b != 0 ? c / (2 * b) : 0;
+    } else {
+      const double disc = b * b - p.a * c;
+      if (disc < 0) {
+        out[0] = out[1] = out[2] = out[3] = 0;
+        return;
+      }
+      const double sq = std::sqrt(disc);
+      const double roots[2] = {(b + sq) / p.a, (b - sq) / p.a};
+      bool found = false;
+      t = 0;
+      for (double r : roots) {
+        if (p.fr + r * p.dr >= 0 && (!found || r > t)) {
+          t = r;
+          found = true;
+        }
+      }
+      if (!found) {
+        out[0] = out[1] = out[2] = out[3] = 0;
+        return;
+      }
+    }
+  }
+  if (p.spread == PaintParams::Pad) {
+    t = t < 0 ? 0 : (t > 1 ? 1 : t);
+  } else if (p.spread == PaintParams::Repeat) {
+    t = t - std::floor(t);
+  } else {
+    const double m = t - 2 * std::floor(t / 2);
+    t = m > 1 ? 2 - m : m;
+  }
+  const float u = static_cast<float>(t);
+  const float* off = offsets + p.stop_first;
+  const float* col = colors + 4 * p.stop_first;
+  const int n = p.stop_count;
+  float c[4];
+  if (u <= off[0]) {
+    for (int i = 0; i < 4; ++i) c[i] = col[i];
+  } else if (u >= off[n - 1]) {
+    for (int i = 0; i < 4; ++i) c[i] = col[4 * (n - 1) + i];
+  } else {
+    int k = 1;
+    while (k < n && off[k] < u) ++k;
+    const float o0 = off[k - 1], o1 = off[k];
+    const float w = o1 > o0 ? (u - o0) / (o1 - o0) : 1.0f;
+    for (int i = 0; i < 4; ++i) c[i] = col[4 * (k - 1) + i] * (1 - w) + col[4 * k + i] * w;
+  }
+  const float a_out = c[3] * p.opacity;
+  out[0] = c[0] * a_out;
+  out[1] = c[1] * a_out;
+  out[2] = c[2] * a_out;
+  out[3] = a_out;
+}
+
+/// A paint prepared for sampling in output pixels, owning its stops (host side).
+struct PaintSampler {
+  PaintParams params;
+  std::vector<float> offsets;  ///< stop offsets
+  std::vector<float> colors;   ///< straight RGBA per stop, 4 per stop
 
   /// Premultiplied RGBA at output pixel coordinates (px, py) (pixel centres are at +0.5).
-  void sample(double px, double py, float out[4]) const;
+  void sample(double px, double py, float out[4]) const {
+    sample_paint(params, offsets.data(), colors.data(), px, py, out);
+  }
 };
 
 /// Prepares `paint` (which must be visible) for output space reached by `view`.

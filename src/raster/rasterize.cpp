@@ -1,4 +1,5 @@
-// raster::rasterize: the torch adapter (checks, allocation, autograd) over the CPU kernels.
+// raster::rasterize: the torch adapter (checks, allocation, autograd) over the CPU kernels and, in
+// CUDA builds, the device kernels for CUDA tensors.
 #include "aniclipart/raster/rasterize.h"
 
 #include <ATen/ATen.h>
@@ -9,6 +10,12 @@
 
 #include "aniclipart/core/error.h"
 #include "rasterize_cpu.h"
+#include "rasterize_device.h"
+
+#ifdef ANICLIPART_WITH_CUDA
+#include <c10/cuda/CUDAGuard.h>
+#include <c10/cuda/CUDAStream.h>
+#endif
 
 namespace aniclipart::raster {
 
@@ -111,9 +118,17 @@ void check_inputs(const RasterLayout& layout, const at::Tensor& points, const at
   ANICLIPART_CHECK(points.scalar_type() == colors.scalar_type() &&
                        (points.scalar_type() == at::kFloat || points.scalar_type() == at::kDouble),
                    "points and colors must both be float32 or both float64");
-  ANICLIPART_CHECK(points.device().is_cpu() && colors.device().is_cpu(),
-                   "points and colors must be CPU tensors (this build has CPU kernels only)");
+  ANICLIPART_CHECK(points.device() == colors.device(), "points and colors must be on the same device, got ",
+                   points.device(), " and ", colors.device());
+  ANICLIPART_CHECK(points.device().is_cpu() || (points.device().is_cuda() && has_cuda_kernels()),
+                   "points and colors must be CPU tensors", has_cuda_kernels() ? " or CUDA tensors" : "",
+                   " (this build has ", has_cuda_kernels() ? "CPU and CUDA" : "CPU", " kernels), got ",
+                   points.device());
 }
+
+#ifdef ANICLIPART_WITH_CUDA
+void* current_stream(const at::Tensor& t) { return c10::cuda::getCurrentCUDAStream(t.device().index()).stream(); }
+#endif
 
 class RasterizeFunction : public torch::autograd::Function<RasterizeFunction> {
  public:
@@ -123,6 +138,19 @@ class RasterizeFunction : public torch::autograd::Function<RasterizeFunction> {
     colors = colors.contiguous();
     const int64_t F = points.size(0);
     at::Tensor out = at::empty({F, layout->height, layout->width, 4}, points.options());
+    ctx->saved_data["layout"] = reinterpret_cast<int64_t>(layout);
+    ctx->save_for_backward({points, colors});
+#ifdef ANICLIPART_WITH_CUDA
+    if (points.is_cuda()) {
+      const c10::cuda::CUDAGuard guard(points.device());
+      const at::Tensor host = points.to(at::kCPU).contiguous();  // the geometry is built on the host
+      AT_DISPATCH_FLOATING_TYPES(points.scalar_type(), "rasterize_forward_cuda", [&] {
+        rasterize_forward_cuda<scalar_t>(*layout, host.data_ptr<scalar_t>(), F, colors.data_ptr<scalar_t>(),
+                                         out.data_ptr<scalar_t>(), current_stream(points));
+      });
+      return out;
+    }
+#endif
     AT_DISPATCH_FLOATING_TYPES(points.scalar_type(), "rasterize_forward", [&] {
       const int64_t stride_p = points.size(1) * 2, stride_o = static_cast<int64_t>(layout->height) * layout->width * 4;
       at::parallel_for(0, F, 1, [&](int64_t b, int64_t e) {
@@ -131,8 +159,6 @@ class RasterizeFunction : public torch::autograd::Function<RasterizeFunction> {
                                           colors.data_ptr<scalar_t>(), out.data_ptr<scalar_t>() + f * stride_o);
       });
     });
-    ctx->saved_data["layout"] = reinterpret_cast<int64_t>(layout);
-    ctx->save_for_backward({points, colors});
     return out;
   }
 
@@ -144,8 +170,21 @@ class RasterizeFunction : public torch::autograd::Function<RasterizeFunction> {
     const at::Tensor& colors = saved[1];
     at::Tensor g = grads[0].contiguous();
     const int64_t F = points.size(0);
-    at::Tensor gp = at::zeros_like(points);
     at::Tensor gc_frames = at::zeros({F, colors.size(0), 4}, colors.options());
+#ifdef ANICLIPART_WITH_CUDA
+    if (points.is_cuda()) {
+      const c10::cuda::CUDAGuard guard(points.device());
+      const at::Tensor host = points.to(at::kCPU).contiguous();
+      at::Tensor gp_host = at::zeros_like(host);
+      AT_DISPATCH_FLOATING_TYPES(points.scalar_type(), "rasterize_backward_cuda", [&] {
+        rasterize_backward_cuda<scalar_t>(*layout, host.data_ptr<scalar_t>(), F, colors.data_ptr<scalar_t>(),
+                                          g.data_ptr<scalar_t>(), gp_host.data_ptr<scalar_t>(),
+                                          gc_frames.data_ptr<scalar_t>(), current_stream(points));
+      });
+      return {at::Tensor(), gp_host.to(points.device()), gc_frames.sum(0)};
+    }
+#endif
+    at::Tensor gp = at::zeros_like(points);
     AT_DISPATCH_FLOATING_TYPES(points.scalar_type(), "rasterize_backward", [&] {
       const int64_t stride_p = points.size(1) * 2, stride_o = static_cast<int64_t>(layout->height) * layout->width * 4;
       const int64_t stride_c = colors.size(0) * 4;
@@ -162,6 +201,14 @@ class RasterizeFunction : public torch::autograd::Function<RasterizeFunction> {
 };
 
 }  // namespace
+
+bool has_cuda_kernels() {
+#ifdef ANICLIPART_WITH_CUDA
+  return true;
+#else
+  return false;
+#endif
+}
 
 at::Tensor rasterize(const RasterLayout& layout, const at::Tensor& points, const at::Tensor& colors) {
   check_inputs(layout, points, colors);

@@ -160,34 +160,11 @@ void edge_gradients(const LayerGeometry<T>& g, const std::vector<T>& gw, std::ve
     dv[p].assign(n, {0, 0});
     for (size_t i = 0; i < n; ++i) {
       const svg::Vec2 a = poly[i], b = poly[(i + 1) % n];
-      // W̄ grows to the right of a downward edge; moving the edge along ν = (d_y, −d_x) shrinks it.
-      const double nx = -(b.y - a.y), ny = (b.x - a.x);
-      double ga = 0, gb = 0;
-      walk_edge_cells<T>(grid, T(a.x), T(a.y), T(b.x), T(b.y), [&](int cx, int cy, T s0, T s1) {
-        const double gq = static_cast<double>(gw[static_cast<size_t>(cy) * (g.w + 1) + cx]);
-        if (gq == 0) return;
-        const double q1 = 0.5 * (double(s1) * s1 - double(s0) * s0);
-        ga += gq * ((double(s1) - s0) - q1);
-        gb += gq * q1;
-      });
-      dv[p][i].x += ga * nx, dv[p][i].y += ga * ny;
-      dv[p][(i + 1) % n].x += gb * nx, dv[p][(i + 1) % n].y += gb * ny;
+      double grad[4] = {0, 0, 0, 0};
+      edge_vertex_gradients<T>(grid, gw.data(), a.x, a.y, b.x, b.y, grad);
+      dv[p][i].x += grad[0], dv[p][i].y += grad[1];
+      dv[p][(i + 1) % n].x += grad[2], dv[p][(i + 1) % n].y += grad[3];
     }
-  }
-}
-
-// Adds ∂L/∂(flattened vertex) into ∂L/∂(control points) through the Bernstein weights.
-template <typename T>
-inline void scatter_flat(const FlatVertex& v, double gx, double gy, T* grad_points) {
-  if (v.t == 0) {
-    grad_points[2 * v.c] += T(gx), grad_points[2 * v.c + 1] += T(gy);
-    return;
-  }
-  const double t = v.t, u = 1 - t;
-  const double b[4] = {u * u * u, 3 * u * u * t, 3 * u * t * t, t * t * t};
-  for (int k = 0; k < 4; ++k) {
-    grad_points[2 * (v.c + k)] += T(b[k] * gx);
-    grad_points[2 * (v.c + k) + 1] += T(b[k] * gy);
   }
 }
 
@@ -326,29 +303,7 @@ void rasterize_backward_cpu(const RasterLayout& layout, const T* points, const T
         const LayerGeometry<T>& g = geo[l];
         if (g.empty()) continue;
         edge_gradients(g, gw[l], dv);
-        if (!layout.layers[l].stroke) {
-          for (size_t k = 0; k < g.flat.size(); ++k)
-            for (size_t i = 0; i < g.flat[k].size(); ++i) scatter_flat(g.flat[k][i], dv[k][i].x, dv[k][i].y, grad_points);
-          continue;
-        }
-        for (size_t k = 0; k < g.strokes.size(); ++k) {
-          const StrokePolygon& sp = g.strokes[k];
-          const auto& flat = g.flat[sp.contour];
-          for (size_t i = 0; i < sp.outline.vertices.size(); ++i) {
-            const auto& v = sp.outline.vertices[i];
-            const double gx = dv[k][i].x, gy = dv[k][i].y;
-            if (gx == 0 && gy == 0) continue;
-            for (int r = 0; r < 3; ++r) {
-              if (sp.flat_index[r] < 0) continue;
-              // ∂L/∂(dash point r) from the outline vertex's local derivatives.
-              const double dx = gx * v.x.d[2 * r] + gy * v.y.d[2 * r];
-              const double dy = gx * v.x.d[2 * r + 1] + gy * v.y.d[2 * r + 1];
-              const double u = sp.u[r];
-              scatter_flat(flat[sp.flat_index[r]], (1 - u) * dx, (1 - u) * dy, grad_points);
-              if (u != 0) scatter_flat(flat[sp.flat_next[r]], u * dx, u * dy, grad_points);
-            }
-          }
-        }
+        scatter_polygon_gradients(layout.layers[l], g, dv, grad_points);
       }
     }
   });

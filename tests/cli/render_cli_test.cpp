@@ -1,6 +1,5 @@
 // `aniclipart render`: exit codes, messages naming the file, no output left behind on failure.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 
 #include <cstdio>
 #include <filesystem>
@@ -8,37 +7,18 @@
 #include <string>
 
 #include "aniclipart/imageio/png.h"
+#include "support/cli_runner.h"
 #include "test_paths.h"
 
 namespace fs = std::filesystem;
 
 namespace {
 
-struct CliRun {
-  int code = -1;
-  std::string err;
-};
+using aniclipart::test::CliRun;
 
-// Each test has its own scratch folder and stderr file: CTest runs the tests in parallel.
-std::string test_name() { return testing::UnitTest::GetInstance()->current_test_info()->name(); }
+CliRun run_cli(const std::string& args) { return aniclipart::test::run_cli(ANICLIPART_CLI, args); }
 
-CliRun run_cli(const std::string& args) {
-  const std::string errfile = aniclipart::test::temp_dir() + "/aniclipart_cli_stderr_" + test_name() + ".txt";
-  const std::string cmd = std::string(ANICLIPART_CLI) + " " + args + " 2>" + errfile + " >/dev/null";
-  const int status = std::system(cmd.c_str());
-  CliRun r;
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  std::ifstream in(errfile);
-  r.err.assign(std::istreambuf_iterator<char>(in), {});
-  return r;
-}
-
-fs::path scratch() {
-  fs::path d = fs::path(aniclipart::test::temp_dir()) / ("aniclipart_cli_render_" + test_name());
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
+fs::path scratch() { return aniclipart::test::scratch_dir("cli_render"); }
 
 void write(const fs::path& p, const std::string& s) { std::ofstream(p) << s; }
 

@@ -1,5 +1,7 @@
 #include "paint_kernel.h"
 
+#include "aniclipart/svg/scene.h"
+
 #include <gtest/gtest.h>
 
 using namespace aniclipart;

@@ -16,6 +16,7 @@ using test::open_contour;
 using test::polygon_contour;
 using test::scene_of;
 using test::solid;
+using test::stroked;
 
 namespace {
 
@@ -79,17 +80,6 @@ GradCheck check_gradients(const svg::Scene& scene, int size, int pieces = 8, int
   compare(col, grads[1], false);
   r.cosine = dot / std::sqrt(std::max(1e-300, nf * na));
   return r;
-}
-
-svg::Path stroked(svg::Contour c, svg::LineCap cap, svg::LineJoin join, double width) {
-  svg::Path p;
-  p.element = "path";
-  p.contours.push_back(std::move(c));
-  p.stroke = solid(0.1f, 0.6f, 0.3f, 0.9f);
-  p.stroke_style.width = width;
-  p.stroke_style.cap = cap;
-  p.stroke_style.join = join;
-  return p;
 }
 
 void expect_close(const GradCheck& r) {

@@ -65,4 +65,68 @@ inline svg::Scene scene_of(double w, double h, std::vector<svg::Path> paths) {
   return s;
 }
 
+/// An open or closed contour stroked in a translucent green, `width` px wide.
+inline svg::Path stroked(svg::Contour c, svg::LineCap cap, svg::LineJoin join, double width) {
+  svg::Path p;
+  p.element = "path";
+  p.contours.push_back(std::move(c));
+  p.stroke = solid(0.1f, 0.6f, 0.3f, 0.9f);
+  p.stroke_style.width = width;
+  p.stroke_style.cap = cap;
+  p.stroke_style.join = join;
+  return p;
+}
+
+/// A three-stop gradient over the 48 × 40 canvas of mixed_scene().
+inline svg::Paint gradient_paint(svg::Gradient::Type type, svg::Spread spread) {
+  svg::Paint p;
+  p.kind = svg::Paint::Kind::Gradient;
+  p.gradient.type = type;
+  p.gradient.spread = spread;
+  p.gradient.p0 = {6.1, 5.2};
+  p.gradient.p1 = {30.3, 28.2};
+  p.gradient.center = {20.2, 18.1};
+  p.gradient.focal = {17.3, 15.9};
+  p.gradient.radius = 9.4;
+  p.gradient.stops = {{0, {1, 0, 0, 1}}, {0.4f, {0.2f, 0.9f, 0.1f, 0.8f}}, {1, {0, 0, 1, 0.5f}}};
+  return p;
+}
+
+/// Everything at once (48 × 40): curves, a self-intersecting evenodd path with a hole, translucent
+/// overlaps, a nested opacity group, linear and radial gradients, fill plus stroke with element
+/// opacity (its own group), strokes with joins, caps and dashes, and a path that leaves the canvas on
+/// the left.
+inline svg::Scene mixed_scene() {
+  std::vector<svg::Path> paths;
+  svg::Contour lopsided = circle_contour(14.3, 13.6, 9.7);
+  lopsided.points[4] = {9.1, 27.3};
+  paths.push_back(filled(lopsided, solid(0.8f, 0.2f, 0.1f, 0.9f)));
+  svg::Path star = filled(polygon_contour({{5.3, 6.1}, {40.2, 30.7}, {39.6, 5.8}, {6.4, 33.9}}), solid(0.2f, 0.3f, 0.9f, 0.7f));
+  star.fill_rule = svg::FillRule::EvenOdd;
+  star.contours.push_back(polygon_contour({{18.2, 14.3}, {27.7, 14.9}, {22.1, 23.4}}));
+  paths.push_back(star);
+  paths.push_back(filled(circle_contour(30.5, 22.4, 8.1), gradient_paint(svg::Gradient::Type::Linear, svg::Spread::Pad)));
+  paths.push_back(filled(circle_contour(-2.5, 20.4, 7.3), solid(0.3f, 1, 0.2f, 0.8f)));  // clipped on the left
+  svg::Path both = filled(circle_contour(22.4, 17.9, 6.2), gradient_paint(svg::Gradient::Type::Radial, svg::Spread::Reflect));
+  both.stroke = solid(0.1f, 0.1f, 0.1f);
+  both.stroke_style.width = 1.6;
+  both.opacity = 0.7f;
+  paths.push_back(both);
+  paths.push_back(stroked(open_contour({{3.2, 4.3}, {15.7, 30.2}, {24.6, 7.9}, {44.1, 33.4}}), svg::LineCap::Round,
+                          svg::LineJoin::Miter, 2.3));
+  svg::Path dashed = stroked(circle_contour(24.2, 20.1, 12.3), svg::LineCap::Square, svg::LineJoin::Round, 1.7);
+  dashed.stroke_style.dashes = {4.1, 2.7};
+  paths.push_back(dashed);
+  svg::Scene s = scene_of(48, 40, paths);
+  // Groups hold runs of consecutive paths, as an SVG tree gives them: outer = paths 1–4, inner
+  // (inside outer) = paths 2–3; path 4 (fill + stroke, opacity 0.7) is its own group inside outer.
+  s.opacity_groups.push_back({"outer", 0.8f, -1});
+  s.opacity_groups.push_back({"inner", 0.6f, 0});
+  s.paths[1].opacity_group = 0;
+  s.paths[2].opacity_group = 1;
+  s.paths[3].opacity_group = 1;
+  s.paths[4].opacity_group = 0;
+  return s;
+}
+
 }  // namespace aniclipart::test

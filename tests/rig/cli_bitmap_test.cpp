@@ -15,6 +15,7 @@
 #include "aniclipart/svg/normalize.h"
 #include "aniclipart/svg/read_svg.h"
 #include "commands.h"
+#include "support/cli_runner.h"
 #include "test_paths.h"
 
 namespace {
@@ -48,13 +49,7 @@ CliRun run(std::vector<std::string> args) {
 }
 
 // Each test has its own scratch folder: CTest runs the tests in parallel.
-fs::path scratch() {
-  const std::string name = testing::UnitTest::GetInstance()->current_test_info()->name();
-  fs::path d = fs::path(aniclipart::test::temp_dir()) / ("aniclipart_rig_cli_bitmap_" + name);
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
+fs::path scratch() { return aniclipart::test::scratch_dir("rig_cli_bitmap"); }
 
 // The dancer example rendered at `size` px (straight RGBA PNG with a transparent background).
 aniclipart::imageio::ImageRgba8 dancer_image(int size) {

@@ -2,23 +2,21 @@
 // input, 2 and no output file on each kind of bad input.
 #include <gtest/gtest.h>
 
-#include <sys/wait.h>
-
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <sstream>
 #include <string>
 
 #include "aniclipart/svg/read_svg.h"
+#include "support/cli_runner.h"
 #include "test_paths.h"
 
 namespace fs = std::filesystem;
 
 namespace {
 
+// This test's scratch folder (one per test and process: CTest runs the tests in parallel).
 fs::path scratch() {
-  const fs::path d = fs::path(aniclipart::test::temp_dir()) / "aniclipart_svg_cli_test";
+  const fs::path d = fs::path(aniclipart::test::temp_dir()) / ("aniclipart_svg_cli_" + aniclipart::test::current_test_id());
   fs::create_directories(d);
   return d;
 }
@@ -27,17 +25,9 @@ std::string quote(const std::string& s) { return "'" + s + "'"; }
 
 // Runs the CLI with `args`; returns the exit status, stdout in `out`.
 int run(const std::string& args, std::string* out = nullptr) {
-  const fs::path o = scratch() / "stdout.txt";
-  const std::string cmd = quote(ANICLIPART_CLI) + " " + args + " > " + quote(o.string()) + " 2> " +
-                          quote((scratch() / "stderr.txt").string());
-  const int st = std::system(cmd.c_str());
-  if (out) {
-    std::ifstream f(o);
-    std::stringstream ss;
-    ss << f.rdbuf();
-    *out = ss.str();
-  }
-  return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+  const aniclipart::test::CliRun r = aniclipart::test::run_cli(quote(ANICLIPART_CLI), args);
+  if (out) *out = r.out;
+  return r.code;
 }
 
 fs::path write_input(const std::string& name, const std::string& text) {

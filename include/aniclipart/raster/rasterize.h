@@ -56,8 +56,14 @@ at::Tensor scene_points(const svg::Scene& scene, const svg::Affine& view, at::Sc
 /// gradient.
 at::Tensor layer_colors(const svg::Scene& scene, const RasterLayout& layout, at::ScalarType dtype);
 
+/// True when this build has the CUDA kernels (built against a LibTorch with CUDA, with nvcc).
+bool has_cuda_kernels();
+
 /// Renders F frames. `points` [F, N, 2] (output pixels), `colors` [L, 4]; both float32 or both
-/// float64, CPU. Returns [F, H, W, 4] premultiplied RGBA of the same dtype. Differentiable with
+/// float64, both on the CPU or (has_cuda_kernels()) both on one CUDA device: the geometry
+/// (flattening, stroke outlines) is then built on the host and the coverage, compositing and
+/// their backward run on the GPU, all frames at once. Returns [F, H, W, 4] premultiplied RGBA of
+/// the same dtype and device. Differentiable with
 /// respect to `points` and `colors` (autograd): the geometric gradient is the exact derivative of
 /// the box-filtered coverage (Reynolds transport on each edge piece inside each pixel); dash
 /// positions along a stroke are held fixed when differentiating.

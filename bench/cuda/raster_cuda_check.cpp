@@ -1,0 +1,181 @@
+// The differentiable rasterizer on a CUDA GPU, for a machine that has only PyTorch installed (built by
+// bench_raster.sh against its LibTorch): first a check that CUDA tensors give the CPU kernels' image
+// and gradients (float64 and float32, the scene of tests/raster/scene_builders.h that mixes every
+// feature), then timings of forward and forward+backward for F frames at S² on a character-sized scene,
+// CUDA and CPU in the same run, with the peak CUDA memory.
+//
+//   raster_cuda_check [--frames 24] [--size 256] [--iters 10] [--paths 120] [--check-only]
+// Exit status: 0 when the check passes, 1 when it does not, 2 for bad arguments or no CUDA.
+#include <ATen/ATen.h>
+#include <c10/cuda/CUDACachingAllocator.h>
+#include <torch/csrc/autograd/autograd.h>
+#include <torch/cuda.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "aniclipart/raster/rasterize.h"
+#include "raster/scene_builders.h"
+
+using namespace aniclipart;
+
+namespace {
+
+struct Options {
+  int frames = 24, size = 256, iters = 10, paths = 120;
+  bool check_only = false;
+};
+
+Options parse(int argc, char** argv) {
+  Options o;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    auto value = [&]() -> int {
+      if (i + 1 >= argc) {
+        std::fprintf(stderr, "raster_cuda_check: %s needs a value\n", a.c_str());
+        std::exit(2);
+      }
+      return std::atoi(argv[++i]);
+    };
+    if (a == "--frames") o.frames = value();
+    else if (a == "--size") o.size = value();
+    else if (a == "--iters") o.iters = value();
+    else if (a == "--paths") o.paths = value();
+    else if (a == "--check-only") o.check_only = true;
+    else {
+      std::fprintf(stderr, "raster_cuda_check: unknown argument %s\n", a.c_str());
+      std::exit(2);
+    }
+  }
+  return o;
+}
+
+void sync() { torch::cuda::synchronize(); }
+
+double max_abs(const at::Tensor& t) { return t.abs().max().item<double>(); }
+
+// CPU vs CUDA on the mixed scene: image, ∂/∂points, ∂/∂colours. Returns true when within tolerance.
+bool check(at::ScalarType dtype) {
+  const bool dbl = dtype == at::kDouble;
+  const svg::Scene scene = test::mixed_scene();
+  raster::RenderOptions o = raster::fit_options(scene, 96, 80);
+  o.background = {1, 1, 1, 0.25f};
+  const raster::RasterLayout layout = raster::make_layout(scene, o);
+  const at::Tensor rest = raster::scene_points(scene, o.view, at::kDouble);
+  std::vector<at::Tensor> fr;
+  for (int f = 0; f < 4; ++f) {
+    at::manual_seed(11 + f);
+    fr.push_back(rest + 0.8 * at::randn(rest.sizes(), at::kDouble) + 0.5 * f);
+  }
+  const at::Tensor pts = at::stack(fr).to(dtype);
+  const at::Tensor col = raster::layer_colors(scene, layout, dtype);
+  at::Tensor p_cpu = pts.clone().requires_grad_(true), c_cpu = col.clone().requires_grad_(true);
+  at::Tensor p_gpu = pts.to(at::kCUDA).requires_grad_(true), c_gpu = col.to(at::kCUDA).requires_grad_(true);
+  const at::Tensor out_cpu = raster::rasterize(layout, p_cpu, c_cpu);
+  const at::Tensor out_gpu = raster::rasterize(layout, p_gpu, c_gpu);
+  at::manual_seed(9);
+  const at::Tensor w = at::rand(out_cpu.sizes(), pts.options());
+  torch::autograd::backward({(out_cpu * w).sum()});
+  torch::autograd::backward({(out_gpu * w.to(at::kCUDA)).sum()});
+  const double d_img = max_abs(out_gpu.cpu() - out_cpu);
+  const double s_p = std::max(1.0, max_abs(p_cpu.grad())), s_c = std::max(1.0, max_abs(c_cpu.grad()));
+  const double d_p = max_abs(p_gpu.grad().cpu() - p_cpu.grad()) / s_p;
+  const double d_c = max_abs(c_gpu.grad().cpu() - c_cpu.grad()) / s_c;
+  const double tol_img = dbl ? 1e-10 : 1e-5, tol_grad = dbl ? 1e-9 : 1e-3;
+  const bool ok = d_img <= tol_img && d_p <= tol_grad && d_c <= tol_grad && max_abs(out_cpu) > 0.1 &&
+                  max_abs(p_cpu.grad()) > 1e-2;
+  std::printf("check %s: image max |Δ| %.3g (tol %.0e), ∂points max |Δ|/scale %.3g, ∂colours %.3g (tol %.0e): %s\n",
+              dbl ? "float64" : "float32", d_img, tol_img, d_p, d_c, tol_grad, ok ? "ok" : "FAIL");
+  return ok;
+}
+
+// A character-sized scene: the mixed scene's features plus `extra` random blobs (a third stroked),
+// fitted to size².
+svg::Scene bench_scene(int extra) {
+  svg::Scene s = test::mixed_scene();
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(0, 1);
+  for (int i = 0; i < extra; ++i) {
+    svg::Contour c = test::circle_contour(4 + 40 * u(rng), 4 + 32 * u(rng), 1.5 + 6 * u(rng));
+    for (size_t k = 1; k + 1 < c.points.size(); ++k) c.points[k] = c.points[k] + svg::Vec2{u(rng) - 0.5, u(rng) - 0.5};
+    svg::Path p = test::filled(c, test::solid(float(u(rng)), float(u(rng)), float(u(rng)), 0.9f));
+    if (i % 3 == 0) {
+      p.stroke = test::solid(0.1f, 0.1f, 0.1f);
+      p.stroke_style.width = 0.4;
+    }
+    s.paths.push_back(p);
+  }
+  return s;
+}
+
+template <typename F>
+double time_ms(int iters, bool cuda, F&& f) {
+  f();  // warm-up
+  if (cuda) sync();
+  const auto t0 = std::chrono::steady_clock::now();
+  for (int i = 0; i < iters; ++i) f();
+  if (cuda) sync();
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count() / iters;
+}
+
+void bench(const Options& opt) {
+  const svg::Scene scene = bench_scene(opt.paths);
+  const raster::RenderOptions o = raster::fit_options(scene, opt.size, opt.size);
+  const raster::RasterLayout layout = raster::make_layout(scene, o);
+  const at::Tensor rest = raster::scene_points(scene, o.view, at::kFloat);
+  std::vector<at::Tensor> fr;
+  for (int f = 0; f < opt.frames; ++f) {
+    const double a = 0.15 * std::sin(f * 0.26);
+    const at::Tensor c = rest.mean(0, true);
+    at::Tensor q = rest - c;
+    fr.push_back(at::stack({q.select(1, 0) * std::cos(a) - q.select(1, 1) * std::sin(a),
+                            q.select(1, 0) * std::sin(a) + q.select(1, 1) * std::cos(a)}, 1) + c);
+  }
+  const at::Tensor pts = at::stack(fr).contiguous();
+  const at::Tensor col = raster::layer_colors(scene, layout, at::kFloat);
+  std::printf("bench: %zu paths, %zu layers, %lld points, %d frames at %dx%d, float32\n", scene.paths.size(),
+              layout.layers.size(), static_cast<long long>(layout.point_count), opt.frames, opt.size, opt.size);
+  for (const bool cuda : {true, false}) {
+    const at::Device dev = cuda ? at::Device(at::kCUDA) : at::Device(at::kCPU);
+    const at::Tensor p = pts.to(dev), c = col.to(dev);
+    const at::Tensor w = at::rand({opt.frames, opt.size, opt.size, 4}, p.options());
+    if (cuda) c10::cuda::CUDACachingAllocator::resetPeakStats(0);
+    const int iters = cuda ? opt.iters : std::max(1, opt.iters / 5);
+    const double fwd = time_ms(iters, cuda, [&] { raster::rasterize(layout, p, c); });
+    const double both = time_ms(iters, cuda, [&] {
+      at::Tensor pg = p.detach().requires_grad_(true), cg = c.detach().requires_grad_(true);
+      torch::autograd::backward({(raster::rasterize(layout, pg, cg) * w).sum()});
+    });
+    std::printf("%s: forward %.2f ms, forward+backward %.2f ms (%d frames)", cuda ? "cuda" : "cpu ", fwd, both,
+                opt.frames);
+    if (cuda) {
+      const auto stats = c10::cuda::CUDACachingAllocator::getDeviceStats(0);
+      std::printf(", peak CUDA memory %.1f MiB", static_cast<double>(stats.allocated_bytes[0].peak) / (1 << 20));
+    }
+    std::printf("\n");
+  }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const Options opt = parse(argc, argv);
+  if (!raster::has_cuda_kernels()) {
+    std::fprintf(stderr, "raster_cuda_check: this build has no CUDA kernels (LibTorch without CUDA, or no nvcc)\n");
+    return 2;
+  }
+  if (!torch::cuda::is_available()) {
+    std::fprintf(stderr, "raster_cuda_check: no CUDA device\n");
+    return 2;
+  }
+  bool ok = true;
+  for (at::ScalarType t : {at::kDouble, at::kFloat}) ok = check(t) && ok;
+  if (!opt.check_only) bench(opt);
+  return ok ? 0 : 1;
+}

@@ -1,0 +1,85 @@
+// The device rasterizer (device_kernels.h through device_pipeline.h) against the CPU kernels.
+// Without a GPU its kernels run on the host (HostBackend): the same code as the CUDA build, down to
+// the packing and the per-pixel tapes. With a CUDA build and a GPU, raster::rasterize on CUDA tensors
+// is compared with the CPU too (skipped otherwise).
+#include <ATen/ATen.h>
+#include <gtest/gtest.h>
+#include <torch/csrc/autograd/autograd.h>
+
+#include "aniclipart/core/error.h"
+#include "aniclipart/raster/rasterize.h"
+#include "device_compare.h"
+#include "rasterize_device.h"
+#include "scene_builders.h"
+
+using namespace aniclipart;
+using test::Case;
+using test::circle_contour;
+using test::compare_with_cpu;
+using test::filled;
+using test::make_case;
+using test::mixed_scene;
+using test::scene_of;
+using test::solid;
+
+TEST(rasterize_device, host_backend_equals_cpu_kernels_in_double) {
+  // Same arithmetic in the same order (the host backend runs the edges and pixels one by one), so
+  // the forward agrees to rounding of the colour sums only.
+  compare_with_cpu<double>(make_case(mixed_scene(), 48, 40, 3, at::kDouble), 1e-12, 1e-10);
+}
+
+TEST(rasterize_device, host_backend_equals_cpu_kernels_in_float_with_fixed_pieces) {
+  compare_with_cpu<float>(make_case(mixed_scene(), 64, 53, 2, at::kFloat, 6), 1e-6, 1e-4);
+}
+
+TEST(rasterize_device, host_backend_handles_empty_frames_and_off_canvas_layers) {
+  svg::Scene s = mixed_scene();
+  Case c = make_case(s, 32, 27, 2, at::kDouble);
+  c.points[1].add_(1000.0);  // frame 1: everything off the canvas, only the background shows
+  const int64_t F = 2;
+  at::Tensor out = at::empty({F, 27, 32, 4}, at::kDouble);
+  raster::rasterize_forward_emulated<double>(c.layout, c.points.data_ptr<double>(), F, c.colors.data_ptr<double>(),
+                                             out.data_ptr<double>());
+  const at::Tensor bg = at::tensor({0.25, 0.25, 0.25, 0.25}, at::kDouble);
+  EXPECT_LE((out[1] - bg).abs().max().item<double>(), 1e-15);
+  at::Tensor ref = at::empty({27, 32, 4}, at::kDouble);
+  raster::rasterize_forward_cpu<double>(c.layout, c.points.data_ptr<double>(), c.colors.data_ptr<double>(),
+                                        ref.data_ptr<double>());
+  EXPECT_LE((out[0] - ref).abs().max().item<double>(), 1e-12);
+}
+
+TEST(rasterize_device, rejects_groups_nested_deeper_than_the_device_stack) {
+  svg::Scene s = scene_of(16, 16, {filled(circle_contour(8, 8, 5), solid(1, 0, 0))});
+  for (int i = 0; i < 20; ++i) s.opacity_groups.push_back({"g", 0.9f, i - 1});
+  s.paths[0].opacity_group = 19;
+  Case c = make_case(s, 16, 16, 1, at::kDouble);
+  at::Tensor out = at::empty({1, 16, 16, 4}, at::kDouble);
+  EXPECT_THROW(raster::rasterize_forward_emulated<double>(c.layout, c.points.data_ptr<double>(), 1,
+                                                          c.colors.data_ptr<double>(), out.data_ptr<double>()),
+               Error);
+}
+
+TEST(rasterize_device, cuda_tensors_match_the_cpu) {
+  if (!raster::has_cuda_kernels()) GTEST_SKIP() << "this build has no CUDA kernels";
+  if (!at::hasCUDA()) GTEST_SKIP() << "no CUDA device";
+  for (at::ScalarType dtype : {at::kDouble, at::kFloat}) {
+    const bool dbl = dtype == at::kDouble;
+    Case c = make_case(mixed_scene(), 96, 80, 4, dtype);
+    at::Tensor p_cpu = c.points.clone().requires_grad_(true), c_cpu = c.colors.clone().requires_grad_(true);
+    at::Tensor p_gpu = c.points.to(at::kCUDA).requires_grad_(true), c_gpu = c.colors.to(at::kCUDA).requires_grad_(true);
+    const at::Tensor out_cpu = raster::rasterize(c.layout, p_cpu, c_cpu);
+    const at::Tensor out_gpu = raster::rasterize(c.layout, p_gpu, c_gpu);
+    ASSERT_TRUE(out_gpu.is_cuda());
+    EXPECT_LE((out_gpu.cpu() - out_cpu).abs().max().item<double>(), dbl ? 1e-10 : 1e-5);
+    at::manual_seed(9);
+    const at::Tensor w = at::rand(out_cpu.sizes(), c.points.options());
+    torch::autograd::backward({(out_cpu * w).sum()});
+    torch::autograd::backward({(out_gpu * w.to(at::kCUDA)).sum()});
+    const at::Tensor gp = p_gpu.grad().cpu(), gc = c_gpu.grad().cpu();
+    ASSERT_TRUE(p_gpu.grad().is_cuda());
+    const double sp = std::max(1.0, p_cpu.grad().abs().max().item<double>());
+    const double sc = std::max(1.0, c_cpu.grad().abs().max().item<double>());
+    EXPECT_LE((gp - p_cpu.grad()).abs().max().item<double>(), (dbl ? 1e-9 : 1e-3) * sp);
+    EXPECT_LE((gc - c_cpu.grad()).abs().max().item<double>(), (dbl ? 1e-9 : 1e-3) * sc);
+  }
+}
