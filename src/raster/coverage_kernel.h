@@ -122,6 +122,17 @@ ANICLIPART_HD inline T coverage_from_winding(T wbar, bool evenodd) {
   return a < T(1) ? a : T(1);
 }
 
+/// Coverage α = coverage_from_winding(W̄) and its slope dα/dW̄, for the layer's fill rule.
+template <typename T>
+ANICLIPART_HD inline void coverage_and_slope(T wbar, bool evenodd, T& alpha, T& slope) {
+  alpha = coverage_from_winding(wbar, evenodd);
+  const T sgn = wbar < T(0) ? T(-1) : T(1);
+  if (evenodd)
+    slope = (std::fmod(wbar * sgn, T(2)) > T(1) ? T(-1) : T(1)) * sgn;
+  else
+    slope = wbar * sgn < T(1) ? sgn : T(0);
+}
+
 /// Prefix sum of one accumulated row in place: afterwards row[c] is W̄ of pixel (x0 + c, y0 + r).
 template <typename T>
 ANICLIPART_HD inline void winding_prefix_sum(T* row, int w) {

@@ -85,16 +85,13 @@ ANICLIPART_HD inline void atomic_add(T* p, T v) {
   AtomicAdd::add(p, v);
 }
 
-/// Coverage α = coverage_from_winding(W̄) and its slope dα/dW̄ (as layer_geometry.h's
-/// coverage_and_slope, usable on a device).
+/// Pixel i of the batch's [F, H, W] grid: its frame and coordinates.
 template <typename T>
-ANICLIPART_HD inline void alpha_and_slope(T wbar, bool evenodd, T& alpha, T& slope) {
-  alpha = coverage_from_winding(wbar, evenodd);
-  const T sgn = wbar < T(0) ? T(-1) : T(1);
-  if (evenodd)
-    slope = (std::fmod(wbar * sgn, T(2)) > T(1) ? T(-1) : T(1)) * sgn;
-  else
-    slope = wbar * sgn < T(1) ? sgn : T(0);
+ANICLIPART_HD inline void pixel_of(const Batch<T>& b, int64_t i, int& f, int& x, int& y) {
+  const int64_t plane = static_cast<int64_t>(b.width) * b.height;
+  f = static_cast<int>(i / plane);
+  y = static_cast<int>((i % plane) / b.width);
+  x = static_cast<int>(i % b.width);
 }
 
 /// The layer's W̄ at pixel (x, y) of frame f, and whether its grid holds that pixel.
@@ -184,9 +181,8 @@ struct CompositePixels {
   Batch<T> b;
   T* out = nullptr;
   ANICLIPART_HD void operator()(int64_t i) const {
-    const int64_t plane = static_cast<int64_t>(b.width) * b.height;
-    const int f = static_cast<int>(i / plane);
-    const int y = static_cast<int>((i % plane) / b.width), x = static_cast<int>(i % b.width);
+    int f, x, y;
+    pixel_of(b, i, f, x, y);
     T st[kMaxGroupDepth + 1][4];
     int top = 0;
     for (int c = 0; c < 4; ++c) st[0][c] = b.background[c];
@@ -220,9 +216,8 @@ struct CountTape {
   Batch<T> b;
   int64_t* counts = nullptr;  ///< [F · H · W]
   ANICLIPART_HD void operator()(int64_t i) const {
-    const int64_t plane = static_cast<int64_t>(b.width) * b.height;
-    const int f = static_cast<int>(i / plane);
-    const int y = static_cast<int>((i % plane) / b.width), x = static_cast<int>(i % b.width);
+    int f, x, y;
+    pixel_of(b, i, f, x, y);
     int64_t n = 0;
     walk_pixel(
         b, f, x, y, [&](int) { ++n; }, [&](int) { ++n; }, [&](int, int64_t) { ++n; });
@@ -245,9 +240,8 @@ struct BackwardPixels {
   ANICLIPART_HD static T dot4(const T* a, const T* c) { return a[0] * c[0] + a[1] * c[1] + a[2] * c[2] + a[3] * c[3]; }
 
   ANICLIPART_HD void operator()(int64_t i) const {
-    const int64_t plane = static_cast<int64_t>(b.width) * b.height;
-    const int f = static_cast<int>(i / plane);
-    const int y = static_cast<int>((i % plane) / b.width), x = static_cast<int>(i % b.width);
+    int f, x, y;
+    pixel_of(b, i, f, x, y);
     TapeEntry<T>* t = tape + tape_offset[i];
     int64_t n = 0;
     // Forward replay.
@@ -277,7 +271,7 @@ struct BackwardPixels {
           TapeEntry<T>& e = t[n++];
           e.op = TapeEntry<T>::Layer;
           e.id = l;
-          alpha_and_slope(b.wbar[cell], b.layer_info[l].evenodd != 0, e.alpha, e.slope);
+          coverage_and_slope(b.wbar[cell], b.layer_info[l].evenodd != 0, e.alpha, e.slope);
           for (int c = 0; c < 4; ++c) e.before[c] = st[top][c];
           T k[4], q[4];
           layer_color(b, l, x, y, k, q);

@@ -65,15 +65,4 @@ template <typename T>
 void scatter_polygon_gradients(const LayerSpec& layer, const LayerGeometry<T>& geometry,
                                const std::vector<std::vector<svg::Vec2>>& dv, T* grad_points);
 
-/// Coverage α = coverage_from_winding(W̄) and its slope dα/dW̄, for the layer's fill rule.
-template <typename T>
-inline void coverage_and_slope(T wbar, bool evenodd, T& alpha, T& slope) {
-  alpha = coverage_from_winding(wbar, evenodd);
-  const T sgn = wbar < T(0) ? T(-1) : T(1);
-  if (evenodd)
-    slope = (std::fmod(wbar * sgn, T(2)) > T(1) ? T(-1) : T(1)) * sgn;
-  else
-    slope = wbar * sgn < T(1) ? sgn : T(0);
-}
-
 }  // namespace aniclipart::raster
