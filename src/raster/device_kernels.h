@@ -94,6 +94,20 @@ ANICLIPART_HD inline void pixel_of(const Batch<T>& b, int64_t i, int& f, int& x,
   x = static_cast<int>(i % b.width);
 }
 
+/// Closes an opacity group: parent ← op·child + (1 − op·child_α)·parent (premultiplied RGBA).
+template <typename T>
+ANICLIPART_HD inline void close_group(const T child[4], T parent[4], T op) {
+  const T k = T(1) - op * child[3];
+  for (int c = 0; c < 4; ++c) parent[c] = op * child[c] + k * parent[c];
+}
+
+/// Paints colour k (premultiplied) with coverage α over the buffer: dst ← α·k + (1 − α·k_α)·dst.
+template <typename T>
+ANICLIPART_HD inline void paint_over(const T k[4], T alpha, T dst[4]) {
+  const T keep = T(1) - alpha * k[3];
+  for (int c = 0; c < 4; ++c) dst[c] = alpha * k[c] + keep * dst[c];
+}
+
 /// The layer's W̄ at pixel (x, y) of frame f, and whether its grid holds that pixel.
 template <typename T>
 ANICLIPART_HD inline bool layer_wbar(const Batch<T>& b, int f, int l, int x, int y, int64_t& cell) {
@@ -189,9 +203,7 @@ struct CompositePixels {
     walk_pixel(
         b, f, x, y,
         [&](int group) {
-          const T op = T(b.group_opacity[group]);
-          const T k = T(1) - op * st[top][3];
-          for (int c = 0; c < 4; ++c) st[top - 1][c] = op * st[top][c] + k * st[top - 1][c];
+          close_group(st[top], st[top - 1], T(b.group_opacity[group]));
           --top;
         },
         [&](int) {
@@ -203,8 +215,7 @@ struct CompositePixels {
           if (!(alpha > T(0))) return;
           T k[4], q[4];
           layer_color(b, l, x, y, k, q);
-          const T keep = T(1) - alpha * k[3];
-          for (int c = 0; c < 4; ++c) st[top][c] = alpha * k[c] + keep * st[top][c];
+          paint_over(k, alpha, st[top]);
         });
     for (int c = 0; c < 4; ++c) out[4 * i + c] = st[0][c];
   }
@@ -254,10 +265,8 @@ struct BackwardPixels {
           TapeEntry<T>& e = t[n++];
           e.op = TapeEntry<T>::Pop;
           e.id = group;
-          const T op = T(b.group_opacity[group]);
           for (int c = 0; c < 4; ++c) e.child[c] = st[top][c], e.before[c] = st[top - 1][c];
-          const T k = T(1) - op * e.child[3];
-          for (int c = 0; c < 4; ++c) st[top - 1][c] = op * e.child[c] + k * e.before[c];
+          close_group(st[top], st[top - 1], T(b.group_opacity[group]));
           --top;
         },
         [&](int group) {
@@ -275,8 +284,7 @@ struct BackwardPixels {
           for (int c = 0; c < 4; ++c) e.before[c] = st[top][c];
           T k[4], q[4];
           layer_color(b, l, x, y, k, q);
-          const T keep = T(1) - e.alpha * k[3];
-          for (int c = 0; c < 4; ++c) st[top][c] = e.alpha * k[c] + keep * e.before[c];
+          paint_over(k, e.alpha, st[top]);
         });
     if (n == 0) return;
     // Reverse.
