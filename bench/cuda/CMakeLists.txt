@@ -40,9 +40,12 @@ if(TARGET aniclipart_guidance)
   target_compile_definitions(t2v_cuda_bench PRIVATE T2V_BENCH_SDS=1)
 endif()
 
-# The rasterizer on CUDA: CPU-vs-CUDA check and timings (uses the tests' hand-made scenes).
+# The animation core on CUDA (rasterizer, ARAP): CPU-vs-CUDA checks and timings (uses the tests'
+# hand-made scene and the official man_dance ARAP mesh in tests/deform/data).
 if(_raster_cuda)
-  add_executable(raster_cuda_check raster_cuda_check.cpp)
-  target_link_libraries(raster_cuda_check PRIVATE aniclipart::raster)
-  target_include_directories(raster_cuda_check PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../../tests)
+  add_executable(animation_core_cuda animation_core_cuda.cpp)
+  target_link_libraries(animation_core_cuda PRIVATE aniclipart::raster aniclipart::deform)
+  target_include_directories(animation_core_cuda PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../../tests)
+  target_compile_definitions(animation_core_cuda PRIVATE
+    ANICLIPART_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../.." ANICLIPART_SHARED_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../../../shared")
 endif()

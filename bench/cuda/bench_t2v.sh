@@ -6,7 +6,7 @@
 #      bench/cuda/third_party/nlohmann (copied here from /usr/include/nlohmann on the dev machine, so it
 #      travels with the working tree). Run `bench_t2v.sh --prepare-only` on the dev machine first.
 #   2. configure + build bench/cuda (the tree in ANICLIPART_TORCH_ONLY mode + t2v_cuda_bench and
-#      raster_cuda_check, with the rasterizer's CUDA kernels when nvcc is there) against
+#      animation_core_cuda, with the rasterizer's CUDA kernels when nvcc is there) against
 #      torch.utils.cmake_prefix_path (or $TORCH_PREFIX, e.g. a CPU LibTorch for a smoke build).
 #   3. run fp16 and bf16 at the real architecture (CFG batch 2, 24 frames, 32x32 latent = 256 px): the
 #      network timings and the VideoSDS step (--mode nets|sds|all).
@@ -72,8 +72,8 @@ cmake -S "$here" -B "$build" "${gen[@]}" -DCMAKE_BUILD_TYPE=Release \
   -DANICLIPART_NLOHMANN_INCLUDE="$third" -DCMAKE_DISABLE_FIND_PACKAGE_nlohmann_json=ON \
   ${TORCH_CUDA_ARCH_LIST:+-DTORCH_CUDA_ARCH_LIST="$TORCH_CUDA_ARCH_LIST"}
 targets=(t2v_cuda_bench)
-# raster_cuda_check exists when LibTorch has CUDA and nvcc is found.
-cmake --build "$build" --target help | grep -q raster_cuda_check && targets+=(raster_cuda_check)
+# animation_core_cuda exists when LibTorch has CUDA and nvcc is found.
+cmake --build "$build" --target help | grep -q animation_core_cuda && targets+=(animation_core_cuda)
 cmake --build "$build" -j"${JOBS:-$(nproc)}" --target "${targets[@]}"
 [[ $build_only -eq 1 ]] && exit 0
 

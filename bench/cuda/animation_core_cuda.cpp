@@ -1,11 +1,13 @@
-// The differentiable rasterizer on a CUDA GPU, for a machine that has only PyTorch installed (built by
-// bench_raster.sh against its LibTorch): first a check that CUDA tensors give the CPU kernels' image
-// and gradients (float64 and float32, the scene of tests/raster/scene_builders.h that mixes every
-// feature), then timings of forward and forward+backward for F frames at S² on a character-sized scene,
-// CUDA and CPU in the same run, with the peak CUDA memory.
+// The animation core on a CUDA GPU — the differentiable rasterizer and ARAP — for a machine that has
+// only PyTorch installed (built by bench_t2v.sh against its LibTorch, run by gpu_check.sh):
+//   checks: CUDA tensors give the CPU's results — the rasterizer's image and gradients (float64 and
+//     float32, the scene of tests/raster/scene_builders.h that mixes every feature) and ARAP's
+//     deformed vertices and target gradients (the official man_dance mesh, float64);
+//   timings: rasterizer forward and forward+backward for F frames at S² on a character-sized scene, and
+//     ARAP forward+backward for F frames, CUDA and CPU in the same run, with the peak CUDA memory.
 //
-//   raster_cuda_check [--frames 24] [--size 256] [--iters 10] [--paths 120] [--check-only]
-// Exit status: 0 when the check passes, 1 when it does not, 2 for bad arguments or no CUDA.
+//   animation_core_cuda [--frames 24] [--size 256] [--iters 10] [--paths 120] [--check-only]
+// Exit status: 0 when the checks pass, 1 when one does not, 2 for bad arguments or no CUDA.
 #include <ATen/ATen.h>
 #include <c10/cuda/CUDACachingAllocator.h>
 #include <torch/csrc/autograd/autograd.h>
@@ -20,7 +22,9 @@
 #include <string>
 #include <vector>
 
+#include "aniclipart/deform/arap.h"
 #include "aniclipart/raster/rasterize.h"
+#include "deform/mesh_fixtures.h"
 #include "raster/scene_builders.h"
 
 using namespace aniclipart;
@@ -38,7 +42,7 @@ Options parse(int argc, char** argv) {
     const std::string a = argv[i];
     auto value = [&]() -> int {
       if (i + 1 >= argc) {
-        std::fprintf(stderr, "raster_cuda_check: %s needs a value\n", a.c_str());
+        std::fprintf(stderr, "animation_core_cuda: %s needs a value\n", a.c_str());
         std::exit(2);
       }
       return std::atoi(argv[++i]);
@@ -49,7 +53,7 @@ Options parse(int argc, char** argv) {
     else if (a == "--paths") o.paths = value();
     else if (a == "--check-only") o.check_only = true;
     else {
-      std::fprintf(stderr, "raster_cuda_check: unknown argument %s\n", a.c_str());
+      std::fprintf(stderr, "animation_core_cuda: unknown argument %s\n", a.c_str());
       std::exit(2);
     }
   }
@@ -92,6 +96,26 @@ bool check(at::ScalarType dtype) {
                   max_abs(p_cpu.grad()) > 1e-2;
   std::printf("check %s: image max |Δ| %.3g (tol %.0e), ∂points max |Δ|/scale %.3g, ∂colours %.3g (tol %.0e): %s\n",
               dbl ? "float64" : "float32", d_img, tol_img, d_p, d_c, tol_grad, ok ? "ok" : "FAIL");
+  return ok;
+}
+
+// CPU vs CUDA ARAP on the official man_dance mesh: deformed vertices and ∂/∂targets (float64).
+bool check_arap() {
+  const test::TestMesh m = test::man_dance_mesh();
+  const deform::ARAPData cpu = deform::arap_precompute(m.vertices, m.faces, m.handles, 3000.0);
+  const deform::ARAPData gpu = deform::arap_data_to(cpu, at::Device(at::kCUDA));
+  at::manual_seed(3);
+  const at::Tensor q = m.vertices.index_select(0, m.handles).unsqueeze(0) + 5 * at::randn({24, m.handles.size(0), 2}, at::kDouble);
+  at::Tensor q_cpu = q.clone().requires_grad_(true), q_gpu = q.to(at::kCUDA).requires_grad_(true);
+  const at::Tensor v_cpu = deform::arap_solve(cpu, q_cpu), v_gpu = deform::arap_solve(gpu, q_gpu);
+  const at::Tensor w = at::rand(v_cpu.sizes(), at::kDouble);
+  torch::autograd::backward({(v_cpu * w).sum()});
+  torch::autograd::backward({(v_gpu * w.to(at::kCUDA)).sum()});
+  const double d_v = max_abs(v_gpu.cpu() - v_cpu) / std::max(1.0, max_abs(v_cpu));
+  const double d_g = max_abs(q_gpu.grad().cpu() - q_cpu.grad()) / std::max(1.0, max_abs(q_cpu.grad()));
+  const bool ok = d_v <= 1e-9 && d_g <= 1e-9 && max_abs(q_cpu.grad()) > 1e-3;
+  std::printf("check arap float64 (V=%lld, 24 frames): vertices max |Δ|/scale %.3g, ∂targets %.3g (tol 1e-09): %s\n",
+              static_cast<long long>(m.vertices.size(0)), d_v, d_g, ok ? "ok" : "FAIL");
   return ok;
 }
 
@@ -162,20 +186,42 @@ void bench(const Options& opt) {
   }
 }
 
+void bench_arap(const Options& opt) {
+  const test::TestMesh m = test::man_dance_mesh();
+  const deform::ARAPData cpu = deform::arap_precompute(m.vertices, m.faces, m.handles, 3000.0);
+  const at::Tensor q = m.vertices.index_select(0, m.handles).unsqueeze(0) +
+                       3 * at::randn({opt.frames, m.handles.size(0), 2}, at::kDouble);
+  for (const bool cuda : {true, false}) {
+    const deform::ARAPData d = cuda ? deform::arap_data_to(cpu, at::Device(at::kCUDA)) : cpu;
+    const at::Tensor qd = q.to(d.rest.device());
+    const at::Tensor w = at::rand({opt.frames, m.vertices.size(0), 2}, qd.options());
+    const double ms = time_ms(opt.iters, cuda, [&] {
+      at::Tensor t = qd.detach().requires_grad_(true);
+      torch::autograd::backward({(deform::arap_solve(d, t) * w).sum()});
+    });
+    std::printf("%s: arap forward+backward %.3f ms (V=%lld, %d frames, float64)\n", cuda ? "cuda" : "cpu ", ms,
+                static_cast<long long>(m.vertices.size(0)), opt.frames);
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   const Options opt = parse(argc, argv);
   if (!raster::has_cuda_kernels()) {
-    std::fprintf(stderr, "raster_cuda_check: this build has no CUDA kernels (LibTorch without CUDA, or no nvcc)\n");
+    std::fprintf(stderr, "animation_core_cuda: this build has no CUDA kernels (LibTorch without CUDA, or no nvcc)\n");
     return 2;
   }
   if (!torch::cuda::is_available()) {
-    std::fprintf(stderr, "raster_cuda_check: no CUDA device\n");
+    std::fprintf(stderr, "animation_core_cuda: no CUDA device\n");
     return 2;
   }
   bool ok = true;
   for (at::ScalarType t : {at::kDouble, at::kFloat}) ok = check(t) && ok;
-  if (!opt.check_only) bench(opt);
+  ok = check_arap() && ok;
+  if (!opt.check_only) {
+    bench(opt);
+    bench_arap(opt);
+  }
   return ok ? 0 : 1;
 }
