@@ -2,7 +2,6 @@
 // files, and bad weights → exit code 2 with every problem in the message.
 #include <ATen/ATen.h>
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 #include <torch/version.h>
 
 #include <cstdio>
@@ -14,6 +13,7 @@
 
 #include "aniclipart/models/io/safetensors.h"
 #include "parity_util.h"
+#include "support/cli_runner.h"
 #include "test_paths.h"
 
 using namespace aniclipart;
@@ -24,46 +24,23 @@ namespace {
 
 struct CliResult {
   int code = -1;
-  std::string out;  // stdout and stderr together
+  std::string out;  // stdout, then stderr
 };
 
+// The CLI under test (ANICLIPART_CLI in the environment overrides the built one).
 CliResult run_cli(const std::string& args) {
   const char* override_cli = std::getenv("ANICLIPART_CLI");
-  const std::string cmd = std::string(override_cli ? override_cli : ANICLIPART_CLI) + " " + args + " 2>&1";
-  CliResult r;
-  FILE* p = popen(cmd.c_str(), "r");
-  if (!p) return r;
-  char buf[4096];
-  size_t n;
-  while ((n = fread(buf, 1, sizeof buf, p)) > 0) r.out.append(buf, n);
-  const int status = pclose(p);
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
+  const test::CliRun r = test::run_cli(override_cli ? override_cli : ANICLIPART_CLI, args);
+  return {r.code, r.out + r.err};
 }
 
 std::string fx(const std::string& rel) { return test::shared_path("fixtures/" + rel); }
 
-std::string tmp_dir(const std::string& name) {
-  const fs::path d = fs::path(test::temp_dir()) / ("aniclipart_dev_cli_" + name);
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d.string();
-}
+// An empty scratch folder for the running test; `name` says what it holds.
+std::string tmp_dir(const std::string& name) { return test::scratch_dir("dev_cli_" + name).string(); }
 
 // Manifest TSV rows as "key\tshape\n" lines, in the file's order.
-std::string manifest_lines(const std::string& tsv) {
-  std::ifstream in(fx("manifests/" + tsv));
-  std::string line, out;
-  std::getline(in, line);
-  while (std::getline(in, line)) {
-    std::istringstream ls(line);
-    std::string key, shape;
-    std::getline(ls, key, '\t');
-    std::getline(ls, shape, '\t');
-    out += key + "\t" + shape + "\n";
-  }
-  return out;
-}
+std::string manifest_lines(const std::string& tsv) { return test::manifest_key_shape_lines(fx("manifests/" + tsv)); }
 
 std::string config_of_manifest(const std::string& json, const std::string& dir) {
   std::ifstream in(fx("manifests/" + json));

@@ -2,7 +2,6 @@
 // pipeline): manifests reproduced exactly, fixture parity through files.
 #include <ATen/ATen.h>
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 
 #include <cstdio>
 #include <filesystem>
@@ -11,6 +10,7 @@
 
 #include "aniclipart/models/io/safetensors.h"
 #include "parity_util.h"
+#include "support/cli_runner.h"
 #include "test_paths.h"
 
 namespace fs = std::filesystem;
@@ -20,43 +20,22 @@ namespace {
 
 struct CliRun {
   int code = -1;
-  std::string out;  // stdout and stderr together
+  std::string out;  // stdout, then stderr
 };
 
 CliRun run(const std::string& args) {
-  const std::string cmd = std::string(ANICLIPART_CLI) + " " + args + " 2>&1";
-  CliRun r;
-  FILE* p = popen(cmd.c_str(), "r");
-  if (!p) return r;
-  char buf[4096];
-  size_t n;
-  while ((n = fread(buf, 1, sizeof buf, p)) > 0) r.out.append(buf, n);
-  const int status = pclose(p);
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
+  const aniclipart::test::CliRun r = aniclipart::test::run_cli(ANICLIPART_CLI, args);
+  return {r.code, r.out + r.err};
 }
 
 std::string fx(const std::string& rel) { return aniclipart::test::shared_path("fixtures/" + rel); }
 
-std::string out_dir() {
-  const fs::path d = fs::path(aniclipart::test::temp_dir()) / "aniclipart_dev_t2v_cli";
-  fs::create_directories(d);
-  return d.string();
-}
+// The running test's output folder (kept across calls within the test).
+std::string out_dir() { return aniclipart::test::scratch_dir("dev_t2v_cli", false).string(); }
 
 // The TSV's key and shape columns as "key\tshape\n" lines.
 std::string manifest_key_shapes(const std::string& tsv) {
-  std::ifstream in(fx("manifests/" + tsv));
-  std::string line, out;
-  std::getline(in, line);
-  while (std::getline(in, line)) {
-    std::istringstream ls(line);
-    std::string key, shape;
-    std::getline(ls, key, '\t');
-    std::getline(ls, shape, '\t');
-    out += key + "\t" + shape + "\n";
-  }
-  return out;
+  return aniclipart::test::manifest_key_shape_lines(fx("manifests/" + tsv));
 }
 
 // Runs `dev forward` and returns the written file.

@@ -28,6 +28,22 @@ inline double max_abs(const at::Tensor& a, const at::Tensor& b) {
 }
 
 /// Reads a manifest TSV (header `key shape dtype numel`) as ordered (key, shape) pairs.
+/// A manifest TSV's key and shape columns as "key\tshape\n" lines, in the file's order (the first
+/// line is the header) — what `aniclipart dev keys` prints.
+inline std::string manifest_key_shape_lines(const std::string& path) {
+  std::ifstream in(path);
+  std::string line, out;
+  std::getline(in, line);
+  while (std::getline(in, line)) {
+    std::istringstream ls(line);
+    std::string key, shape;
+    std::getline(ls, key, '\t');
+    std::getline(ls, shape, '\t');
+    out += key + "\t" + shape + "\n";
+  }
+  return out;
+}
+
 inline std::vector<std::pair<std::string, std::vector<int64_t>>> read_manifest_tsv(const std::string& path) {
   std::ifstream in(path);
   std::vector<std::pair<std::string, std::vector<int64_t>>> rows;

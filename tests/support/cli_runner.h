@@ -45,10 +45,11 @@ inline CliRun run_cli(const std::string& cli, const std::string& args) {
   return r;
 }
 
-/// An empty scratch folder for the running test, `<tmp>/aniclipart_<prefix>_<test id>`.
-inline std::filesystem::path scratch_dir(const std::string& prefix) {
+/// The running test's scratch folder, `<tmp>/aniclipart_<prefix>_<test id>`: emptied first unless
+/// `clear` is false (for helpers that call it again within one test).
+inline std::filesystem::path scratch_dir(const std::string& prefix, bool clear = true) {
   std::filesystem::path d = std::filesystem::path(temp_dir()) / ("aniclipart_" + prefix + "_" + current_test_id());
-  std::filesystem::remove_all(d);
+  if (clear) std::filesystem::remove_all(d);
   std::filesystem::create_directories(d);
   return d;
 }
