@@ -42,6 +42,9 @@ inline CliRun run_cli(const std::string& cli, const std::string& args) {
   r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   r.out = slurp(base + ".out");
   r.err = slurp(base + ".err");
+  std::error_code ignored;
+  std::filesystem::remove(base + ".out", ignored);
+  std::filesystem::remove(base + ".err", ignored);
   return r;
 }
 
