@@ -14,6 +14,7 @@
 //             ∂L/∂vertex); the host takes ∂L/∂vertex back through outlines and flattening.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 
 #include "coverage_kernel.h"
@@ -23,6 +24,9 @@ namespace aniclipart::raster::device {
 
 /// Deepest nesting of opacity groups a device kernel composites (a per-thread stack).
 constexpr int kMaxGroupDepth = 16;
+
+/// The tape memory one device backward may use before the frames are split into runs (bytes).
+constexpr size_t kDefaultTapeBudget = size_t(2) << 30;
 
 /// The coverage grid of one (frame, layer): its cells start at `offset` in the batch's W̄ buffer,
 /// h rows of (w + 1) values; w = h = 0 when the layer shows nothing in that frame.

@@ -156,10 +156,11 @@ void device_forward(B& be, const RasterLayout& layout, const T* points_host, int
 
 /// Backward of F frames: given grad_out [F, H, W, 4] (backend memory), adds ∂L/∂points into
 /// grad_points_host [F, N, 2] (host memory) and ∂L/∂colors per frame into grad_colors [F, L, 4]
-/// (backend memory); both accumulate, the caller zeroes them.
+/// (backend memory); both accumulate, the caller zeroes them. Returns false, having changed
+/// nothing, when the pixels' tapes would need more than tape_budget bytes (split the frames).
 template <class B, typename T>
-void device_backward(B& be, const RasterLayout& layout, const T* points_host, int64_t frames, const T* colors,
-                     const T* grad_out, T* grad_points_host, T* grad_colors) {
+bool device_backward(B& be, const RasterLayout& layout, const T* points_host, int64_t frames, const T* colors,
+                     const T* grad_out, T* grad_points_host, T* grad_colors, size_t tape_budget) {
   const auto geo = build_frames(layout, points_host, frames, true);
   const HostBatch<T> h = pack_batch(layout, geo);
   const Batch<T> b = upload_batch(be, h, colors);
@@ -169,6 +170,7 @@ void device_backward(B& be, const RasterLayout& layout, const T* points_host, in
   be.launch(P, CountTape<T>{b, counts});
   int64_t* offsets = be.template alloc<int64_t>(static_cast<size_t>(P));
   const int64_t entries = be.exclusive_scan(counts, offsets, P);
+  if (static_cast<double>(entries) * sizeof(TapeEntry<T>) > static_cast<double>(tape_budget)) return false;
   BackwardPixels<T> k;
   k.b = b;
   k.grad_out = grad_out;
@@ -210,6 +212,33 @@ void device_backward(B& be, const RasterLayout& layout, const T* points_host, in
         scatter_polygon_gradients(layout.layers[l], g, dvl, grad_points_host + f * layout.point_count * 2);
       }
   });
+  return true;
+}
+
+/// device_backward over all F frames in as few runs as the tape budget allows: all frames at once,
+/// else halves, quarters, … down to one frame per run (which always runs). `with_backend(fn)` calls
+/// fn(backend) with a fresh backend, so each run's memory is returned before the next.
+template <typename T, typename WithBackend>
+void device_backward_in_chunks(WithBackend&& with_backend, const RasterLayout& layout, const T* points_host,
+                               int64_t frames, const T* colors, const T* grad_out, T* grad_points_host,
+                               T* grad_colors, size_t tape_budget = kDefaultTapeBudget) {
+  const int64_t point_stride = layout.point_count * 2;
+  const int64_t image_stride = static_cast<int64_t>(layout.width) * layout.height * 4;
+  const int64_t color_stride = static_cast<int64_t>(layout.layers.size()) * 4;
+  int64_t first = 0, chunk = frames;
+  while (first < frames) {
+    const int64_t n = std::min(chunk, frames - first);
+    bool done = false;
+    with_backend([&](auto& be) {
+      done = device_backward(be, layout, points_host + first * point_stride, n, colors,
+                             grad_out + first * image_stride, grad_points_host + first * point_stride,
+                             grad_colors + first * color_stride, n > 1 ? tape_budget : SIZE_MAX);
+    });
+    if (done)
+      first += n;
+    else
+      chunk = std::max<int64_t>(1, n / 2);
+  }
 }
 
 }  // namespace aniclipart::raster::device

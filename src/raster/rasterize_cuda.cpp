@@ -34,8 +34,12 @@ void rasterize_forward_cuda(const RasterLayout& layout, const T* points_host, in
 template <typename T>
 void rasterize_backward_cuda(const RasterLayout& layout, const T* points_host, int64_t frames, const T* colors,
                              const T* grad_out, T* grad_points_host, T* grad_colors, void* stream) {
-  device::CudaBackend be(stream, torch_allocator());
-  device::device_backward(be, layout, points_host, frames, colors, grad_out, grad_points_host, grad_colors);
+  device::device_backward_in_chunks(
+      [&](auto&& run) {
+        device::CudaBackend be(stream, torch_allocator());
+        run(be);
+      },
+      layout, points_host, frames, colors, grad_out, grad_points_host, grad_colors);
 }
 
 template void rasterize_forward_cuda<float>(const RasterLayout&, const float*, int64_t, const float*, float*, void*);

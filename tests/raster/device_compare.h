@@ -38,8 +38,10 @@ inline Case make_case(const svg::Scene& scene, int width, int height, int frames
   return c;
 }
 
+/// tape_budget: the device backward's tape limit in bytes (small values force one run per frame).
 template <typename T>
-inline void compare_with_cpu(const Case& c, double forward_tol, double grad_tol) {
+inline void compare_with_cpu(const Case& c, double forward_tol, double grad_tol,
+                             size_t tape_budget = raster::device::kDefaultTapeBudget) {
   const int64_t F = c.points.size(0), N = c.points.size(1), L = c.colors.size(0);
   const int64_t plane = static_cast<int64_t>(c.layout.width) * c.layout.height * 4;
   const T* pts = c.points.data_ptr<T>();
@@ -61,7 +63,8 @@ inline void compare_with_cpu(const Case& c, double forward_tol, double grad_tol)
     raster::rasterize_backward_cpu<T>(c.layout, pts + f * N * 2, col, g.data_ptr<T>() + f * plane,
                                       gp_ref.data_ptr<T>() + f * N * 2, gc_ref.data_ptr<T>() + f * L * 4);
   at::Tensor gp = at::zeros_like(c.points), gc = at::zeros({F, L, 4}, opts);
-  raster::rasterize_backward_emulated<T>(c.layout, pts, F, col, g.data_ptr<T>(), gp.data_ptr<T>(), gc.data_ptr<T>());
+  raster::rasterize_backward_emulated<T>(c.layout, pts, F, col, g.data_ptr<T>(), gp.data_ptr<T>(), gc.data_ptr<T>(),
+                                         tape_budget);
   const double gp_scale = std::max(1.0, gp_ref.abs().max().item<double>());
   const double gc_scale = std::max(1.0, gc_ref.abs().max().item<double>());
   EXPECT_GT(gp_ref.abs().max().item<double>(), 1e-2) << "no point gradient: the comparison would be vacuous";
