@@ -10,21 +10,15 @@ set(CMAKE_CXX_STANDARD_REQUIRED ON)
 find_package(Torch REQUIRED)
 # The rasterizer's CUDA kernels: the language is enabled here, in the top directory of this build, so
 # that the executables below can link them; dependencies.cmake then finds it enabled.
-include(CheckLanguage)
-check_language(CUDA)
+list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/../../cmake)
+include(cuda_language)
 set(_raster_cuda OFF)
-if(CMAKE_CUDA_COMPILER AND (TORCH_CUDA_LIBRARIES OR CUDA_FOUND))
-  set(_raster_cuda ON)
-  if(NOT DEFINED CMAKE_CUDA_ARCHITECTURES)
-    find_program(ANICLIPART_NVIDIA_SMI nvidia-smi)
-    if(ANICLIPART_NVIDIA_SMI AND CMAKE_VERSION VERSION_GREATER_EQUAL 3.24)
-      set(CMAKE_CUDA_ARCHITECTURES native)  # the GPU of the build machine
-    else()
-      set(CMAKE_CUDA_ARCHITECTURES 80 90)
-    endif()
-  endif()
-  enable_language(CUDA)
+if(TORCH_CUDA_LIBRARIES OR CUDA_FOUND)
+  aniclipart_enable_cuda(ON)
+  set(_raster_cuda ${ANICLIPART_CUDA_COMPILER_FOUND})
 endif()
+# bench_t2v.sh reads this from CMakeCache.txt to know whether animation_core_cuda exists.
+set(ANICLIPART_BENCH_CUDA_KERNELS ${_raster_cuda} CACHE INTERNAL "the CUDA kernels are part of this build")
 set(ANICLIPART_TORCH_ONLY ON CACHE BOOL "LibTorch-only build" FORCE)
 set(ANICLIPART_BUILD_TESTS OFF CACHE BOOL "" FORCE)
 set(ANICLIPART_BUILD_BENCH OFF CACHE BOOL "" FORCE)
@@ -45,7 +39,8 @@ endif()
 # hand-made scene and the official man_dance ARAP mesh in tests/deform/data).
 if(_raster_cuda)
   add_executable(animation_core_cuda animation_core_cuda.cpp)
-  target_link_libraries(animation_core_cuda PRIVATE aniclipart::raster aniclipart::deform)
+  find_package(CUDAToolkit REQUIRED)  # its headers: the program reads LibTorch's CUDA memory statistics
+  target_link_libraries(animation_core_cuda PRIVATE aniclipart::raster aniclipart::deform CUDA::cudart)
   target_include_directories(animation_core_cuda PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../../tests)
   target_compile_definitions(animation_core_cuda PRIVATE
     ANICLIPART_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../.." ANICLIPART_SHARED_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../../../shared")

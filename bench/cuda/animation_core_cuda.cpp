@@ -1,15 +1,16 @@
 // The animation core on a CUDA GPU — the differentiable rasterizer and ARAP — for a machine that has
 // only PyTorch installed (built by bench_t2v.sh against its LibTorch, run by gpu_check.sh):
 //   checks: CUDA tensors give the CPU's results — the rasterizer's image and gradients (float64 and
-//     float32, the scene of tests/raster/scene_builders.h that mixes every feature) and ARAP's
-//     deformed vertices and target gradients (the official man_dance mesh, float64);
-//   timings: rasterizer forward and forward+backward for F frames at S² on a character-sized scene, and
-//     ARAP forward+backward for F frames, CUDA and CPU in the same run, with the peak CUDA memory.
+//     float32, the scene of tests/raster/scene_builders.h that mixes every feature), the textured-mesh
+//     warp's (float64, folded triangles) and ARAP's deformed vertices and target gradients (the
+//     official man_dance mesh, float64);
+//   timings: rasterizer forward and forward+backward for F frames at S² on a character-sized scene, the
+//     warp's (24 × 24 grid, 512² texture), and ARAP forward+backward for F frames, CUDA and CPU in the
+//     same run, with the peak CUDA memory.
 //
-//   animation_core_cuda [--frames 24] [--size 256] [--iters 10] [--paths 120] [--check-only]
+//   animation_core_cuda [--frames 24] [--size 256] [--iters 10] [--paths 120] [--check-only] [--smoke-cpu]
 // Exit status: 0 when the checks pass, 1 when one does not, 2 for bad arguments or no CUDA.
 #include <ATen/ATen.h>
-#include <c10/cuda/CUDACachingAllocator.h>
 #include <torch/csrc/autograd/autograd.h>
 #include <torch/cuda.h>
 
@@ -22,10 +23,17 @@
 #include <string>
 #include <vector>
 
+#ifdef ANICLIPART_WITH_CUDA
+#include <c10/cuda/CUDACachingAllocator.h>
+#endif
+
 #include "aniclipart/deform/arap.h"
 #include "aniclipart/raster/rasterize.h"
+#include "aniclipart/raster/warp_texture.h"
 #include "deform/mesh_fixtures.h"
+#include "raster/device_agreement.h"
 #include "raster/scene_builders.h"
+#include "raster/warp_fixtures.h"
 
 using namespace aniclipart;
 
@@ -34,6 +42,7 @@ namespace {
 struct Options {
   int frames = 24, size = 256, iters = 10, paths = 120;
   bool check_only = false;
+  bool smoke_cpu = false;
 };
 
 Options parse(int argc, char** argv) {
@@ -52,6 +61,7 @@ Options parse(int argc, char** argv) {
     else if (a == "--iters") o.iters = value();
     else if (a == "--paths") o.paths = value();
     else if (a == "--check-only") o.check_only = true;
+    else if (a == "--smoke-cpu") o.smoke_cpu = true;
     else {
       std::fprintf(stderr, "animation_core_cuda: unknown argument %s\n", a.c_str());
       std::exit(2);
@@ -60,63 +70,78 @@ Options parse(int argc, char** argv) {
   return o;
 }
 
-void sync() { torch::cuda::synchronize(); }
+// The device under test: CUDA, or the CPU for --smoke-cpu (a run of this program's own logic on a
+// machine without a GPU: every "CUDA" figure is then a second CPU run).
+at::Device g_device(at::kCUDA);
+bool on_gpu() { return g_device.is_cuda(); }
+// Row label of a timing: the device under test or the CPU reference.
+const char* label(bool device_under_test) { return device_under_test ? (on_gpu() ? "cuda" : "smoke") : "cpu "; }
+
+void sync() {
+  if (on_gpu()) torch::cuda::synchronize();
+}
 
 double max_abs(const at::Tensor& t) { return t.abs().max().item<double>(); }
 
-// CPU vs CUDA on the mixed scene: image, ∂/∂points, ∂/∂colours. Returns true when within tolerance.
-bool check(at::ScalarType dtype) {
-  const bool dbl = dtype == at::kDouble;
-  const svg::Scene scene = test::mixed_scene();
-  raster::RenderOptions o = raster::fit_options(scene, 96, 80);
-  o.background = {1, 1, 1, 0.25f};
-  const raster::RasterLayout layout = raster::make_layout(scene, o);
-  const at::Tensor rest = raster::scene_points(scene, o.view, at::kDouble);
-  std::vector<at::Tensor> fr;
-  for (int f = 0; f < 4; ++f) {
-    at::manual_seed(11 + f);
-    fr.push_back(rest + 0.8 * at::randn(rest.sizes(), at::kDouble) + 0.5 * f);
-  }
-  const at::Tensor pts = at::stack(fr).to(dtype);
-  const at::Tensor col = raster::layer_colors(scene, layout, dtype);
-  at::Tensor p_cpu = pts.clone().requires_grad_(true), c_cpu = col.clone().requires_grad_(true);
-  at::Tensor p_gpu = pts.to(at::kCUDA).requires_grad_(true), c_gpu = col.to(at::kCUDA).requires_grad_(true);
-  const at::Tensor out_cpu = raster::rasterize(layout, p_cpu, c_cpu);
-  const at::Tensor out_gpu = raster::rasterize(layout, p_gpu, c_gpu);
-  at::manual_seed(9);
-  const at::Tensor w = at::rand(out_cpu.sizes(), pts.options());
-  torch::autograd::backward({(out_cpu * w).sum()});
-  torch::autograd::backward({(out_gpu * w.to(at::kCUDA)).sum()});
-  const double d_img = max_abs(out_gpu.cpu() - out_cpu);
-  const double s_p = std::max(1.0, max_abs(p_cpu.grad())), s_c = std::max(1.0, max_abs(c_cpu.grad()));
-  const double d_p = max_abs(p_gpu.grad().cpu() - p_cpu.grad()) / s_p;
-  const double d_c = max_abs(c_gpu.grad().cpu() - c_cpu.grad()) / s_c;
-  const double tol_img = dbl ? 1e-10 : 1e-5, tol_grad = dbl ? 1e-9 : 1e-3;
-  const bool ok = d_img <= tol_img && d_p <= tol_grad && d_c <= tol_grad && max_abs(out_cpu) > 0.1 &&
-                  max_abs(p_cpu.grad()) > 1e-2;
-  std::printf("check %s: image max |Δ| %.3g (tol %.0e), ∂points max |Δ|/scale %.3g, ∂colours %.3g (tol %.0e): %s\n",
-              dbl ? "float64" : "float32", d_img, tol_img, d_p, d_c, tol_grad, ok ? "ok" : "FAIL");
-  return ok;
+template <typename F>
+double time_ms(int iters, bool cuda, F&& f) {
+  f();  // warm-up
+  if (cuda) sync();
+  const auto t0 = std::chrono::steady_clock::now();
+  for (int i = 0; i < iters; ++i) f();
+  if (cuda) sync();
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count() / iters;
+}
+
+// Prints one agreement line; true when it holds.
+bool report(const char* what, const test::Agreement& a, const char* grad_a, const char* grad_b) {
+  std::printf("check %s: image max |Δ| %.3g (tol %.0e), %s max |Δ|/scale %.3g, %s %.3g (tol %.0e): %s\n", what,
+              a.image, a.image_tol, grad_a, a.grad_a, grad_b, a.grad_b, a.grad_tol, a.ok() ? "ok" : "FAIL");
+  return a.ok();
 }
 
 // CPU vs CUDA ARAP on the official man_dance mesh: deformed vertices and ∂/∂targets (float64).
 bool check_arap() {
   const test::TestMesh m = test::man_dance_mesh();
   const deform::ARAPData cpu = deform::arap_precompute(m.vertices, m.faces, m.handles, 3000.0);
-  const deform::ARAPData gpu = deform::arap_data_to(cpu, at::Device(at::kCUDA));
+  const deform::ARAPData gpu = deform::arap_data_to(cpu, g_device);
   at::manual_seed(3);
   const at::Tensor q = m.vertices.index_select(0, m.handles).unsqueeze(0) + 5 * at::randn({24, m.handles.size(0), 2}, at::kDouble);
-  at::Tensor q_cpu = q.clone().requires_grad_(true), q_gpu = q.to(at::kCUDA).requires_grad_(true);
+  at::Tensor q_cpu = q.clone().requires_grad_(true), q_gpu = q.to(g_device).requires_grad_(true);
   const at::Tensor v_cpu = deform::arap_solve(cpu, q_cpu), v_gpu = deform::arap_solve(gpu, q_gpu);
   const at::Tensor w = at::rand(v_cpu.sizes(), at::kDouble);
   torch::autograd::backward({(v_cpu * w).sum()});
-  torch::autograd::backward({(v_gpu * w.to(at::kCUDA)).sum()});
+  torch::autograd::backward({(v_gpu * w.to(g_device)).sum()});
   const double d_v = max_abs(v_gpu.cpu() - v_cpu) / std::max(1.0, max_abs(v_cpu));
   const double d_g = max_abs(q_gpu.grad().cpu() - q_cpu.grad()) / std::max(1.0, max_abs(q_cpu.grad()));
   const bool ok = d_v <= 1e-9 && d_g <= 1e-9 && max_abs(q_cpu.grad()) > 1e-3;
   std::printf("check arap float64 (V=%lld, 24 frames): vertices max |Δ|/scale %.3g, ∂targets %.3g (tol 1e-09): %s\n",
               static_cast<long long>(m.vertices.size(0)), d_v, d_g, ok ? "ok" : "FAIL");
   return ok;
+}
+
+void bench_warp(const Options& opt) {
+  const test::GridMesh m = test::grid_mesh(24, 24, 0, 0, 512, 512, at::kFloat);
+  const at::Tensor tex = test::smooth_texture(512, 512, 8, at::kFloat);
+  raster::WarpTextureOptions o;
+  o.width = o.height = opt.size;
+  o.output_scale = opt.size / 512.0;
+  at::manual_seed(6);
+  const at::Tensor frames = m.vertices.unsqueeze(0) + 3.0f * at::randn({opt.frames, m.vertices.size(0), 2}, at::kFloat);
+  for (const bool cuda : {true, false}) {
+    const at::Device dev = cuda ? g_device : at::Device(at::kCPU);
+    const at::Tensor t = tex.to(dev), rest = m.vertices.to(dev), faces = m.faces.to(dev), v = frames.to(dev);
+    const at::Tensor w = at::rand({opt.frames, opt.size, opt.size, 4}, v.options());
+    const int iters = cuda ? opt.iters : std::max(1, opt.iters / 5);
+    const double fwd = time_ms(iters, cuda, [&] { raster::warp_texture(t, rest, faces, v, o); });
+    const double both = time_ms(iters, cuda, [&] {
+      at::Tensor vg = v.detach().requires_grad_(true);
+      torch::autograd::backward({(raster::warp_texture(t, rest, faces, vg, o) * w).sum()});
+    });
+    std::printf("%s: warp_texture forward %.2f ms, forward+backward %.2f ms (%lld triangles, %d frames at %dx%d)\n",
+                label(cuda), fwd, both, static_cast<long long>(m.faces.size(0)), opt.frames, opt.size,
+                opt.size);
+  }
 }
 
 // A character-sized scene: the mixed scene's features plus `extra` random blobs (a third stroked),
@@ -138,15 +163,6 @@ svg::Scene bench_scene(int extra) {
   return s;
 }
 
-template <typename F>
-double time_ms(int iters, bool cuda, F&& f) {
-  f();  // warm-up
-  if (cuda) sync();
-  const auto t0 = std::chrono::steady_clock::now();
-  for (int i = 0; i < iters; ++i) f();
-  if (cuda) sync();
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count() / iters;
-}
 
 void bench(const Options& opt) {
   const svg::Scene scene = bench_scene(opt.paths);
@@ -166,22 +182,26 @@ void bench(const Options& opt) {
   std::printf("bench: %zu paths, %zu layers, %lld points, %d frames at %dx%d, float32\n", scene.paths.size(),
               layout.layers.size(), static_cast<long long>(layout.point_count), opt.frames, opt.size, opt.size);
   for (const bool cuda : {true, false}) {
-    const at::Device dev = cuda ? at::Device(at::kCUDA) : at::Device(at::kCPU);
+    const at::Device dev = cuda ? g_device : at::Device(at::kCPU);
     const at::Tensor p = pts.to(dev), c = col.to(dev);
     const at::Tensor w = at::rand({opt.frames, opt.size, opt.size, 4}, p.options());
-    if (cuda) c10::cuda::CUDACachingAllocator::resetPeakStats(0);
+#ifdef ANICLIPART_WITH_CUDA
+    if (cuda && on_gpu()) c10::cuda::CUDACachingAllocator::resetPeakStats(0);
+#endif
     const int iters = cuda ? opt.iters : std::max(1, opt.iters / 5);
     const double fwd = time_ms(iters, cuda, [&] { raster::rasterize(layout, p, c); });
     const double both = time_ms(iters, cuda, [&] {
       at::Tensor pg = p.detach().requires_grad_(true), cg = c.detach().requires_grad_(true);
       torch::autograd::backward({(raster::rasterize(layout, pg, cg) * w).sum()});
     });
-    std::printf("%s: forward %.2f ms, forward+backward %.2f ms (%d frames)", cuda ? "cuda" : "cpu ", fwd, both,
+    std::printf("%s: forward %.2f ms, forward+backward %.2f ms (%d frames)", label(cuda), fwd, both,
                 opt.frames);
-    if (cuda) {
+#ifdef ANICLIPART_WITH_CUDA
+    if (cuda && on_gpu()) {
       const auto stats = c10::cuda::CUDACachingAllocator::getDeviceStats(0);
       std::printf(", peak CUDA memory %.1f MiB", static_cast<double>(stats.allocated_bytes[0].peak) / (1 << 20));
     }
+#endif
     std::printf("\n");
   }
 }
@@ -192,14 +212,14 @@ void bench_arap(const Options& opt) {
   const at::Tensor q = m.vertices.index_select(0, m.handles).unsqueeze(0) +
                        3 * at::randn({opt.frames, m.handles.size(0), 2}, at::kDouble);
   for (const bool cuda : {true, false}) {
-    const deform::ARAPData d = cuda ? deform::arap_data_to(cpu, at::Device(at::kCUDA)) : cpu;
+    const deform::ARAPData d = cuda ? deform::arap_data_to(cpu, g_device) : cpu;
     const at::Tensor qd = q.to(d.rest.device());
     const at::Tensor w = at::rand({opt.frames, m.vertices.size(0), 2}, qd.options());
     const double ms = time_ms(opt.iters, cuda, [&] {
       at::Tensor t = qd.detach().requires_grad_(true);
       torch::autograd::backward({(deform::arap_solve(d, t) * w).sum()});
     });
-    std::printf("%s: arap forward+backward %.3f ms (V=%lld, %d frames, float64)\n", cuda ? "cuda" : "cpu ", ms,
+    std::printf("%s: arap forward+backward %.3f ms (V=%lld, %d frames, float64)\n", label(cuda), ms,
                 static_cast<long long>(m.vertices.size(0)), opt.frames);
   }
 }
@@ -208,19 +228,24 @@ void bench_arap(const Options& opt) {
 
 int main(int argc, char** argv) {
   const Options opt = parse(argc, argv);
-  if (!raster::has_cuda_kernels()) {
+  if (opt.smoke_cpu) {
+    g_device = at::Device(at::kCPU);
+  } else if (!raster::has_cuda_kernels()) {
     std::fprintf(stderr, "animation_core_cuda: this build has no CUDA kernels (LibTorch without CUDA, or no nvcc)\n");
     return 2;
   }
-  if (!torch::cuda::is_available()) {
+  if (on_gpu() && !torch::cuda::is_available()) {
     std::fprintf(stderr, "animation_core_cuda: no CUDA device\n");
     return 2;
   }
   bool ok = true;
-  for (at::ScalarType t : {at::kDouble, at::kFloat}) ok = check(t) && ok;
+  ok = report("rasterize float64", test::rasterize_agreement(g_device, at::kDouble), "∂points", "∂colours") && ok;
+  ok = report("rasterize float32", test::rasterize_agreement(g_device, at::kFloat), "∂points", "∂colours") && ok;
+  ok = report("warp_texture float64", test::warp_agreement(g_device), "∂vertices", "∂texture") && ok;
   ok = check_arap() && ok;
   if (!opt.check_only) {
     bench(opt);
+    bench_warp(opt);
     bench_arap(opt);
   }
   return ok ? 0 : 1;

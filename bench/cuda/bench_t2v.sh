@@ -73,7 +73,7 @@ cmake -S "$here" -B "$build" "${gen[@]}" -DCMAKE_BUILD_TYPE=Release \
   ${TORCH_CUDA_ARCH_LIST:+-DTORCH_CUDA_ARCH_LIST="$TORCH_CUDA_ARCH_LIST"}
 targets=(t2v_cuda_bench)
 # animation_core_cuda exists when LibTorch has CUDA and nvcc is found.
-cmake --build "$build" --target help | grep -q animation_core_cuda && targets+=(animation_core_cuda)
+grep -q '^ANICLIPART_BENCH_CUDA_KERNELS:INTERNAL=ON' "$build/CMakeCache.txt" && targets+=(animation_core_cuda)
 cmake --build "$build" -j"${JOBS:-$(nproc)}" --target "${targets[@]}"
 [[ $build_only -eq 1 ]] && exit 0
 

@@ -85,8 +85,12 @@ at::Tensor render_poses(const AnimateProblem& p, const at::Tensor& scene_points)
     ANICLIPART_CHECK(scene_points.dim() == 3 && scene_points.size(2) == 2 &&
                          scene_points.size(1) == b.rest_vertices.size(0),
                      "mesh vertices must be #Q by ", b.rest_vertices.size(0), " by 2, got ", scene_points.sizes());
-    const at::Tensor rgba = raster::warp_texture(b.texture, b.rest_vertices, b.faces,
-                                                 scene_points.to(at::kCPU, at::kFloat).contiguous(), b.options);
+    // On the GPU with the CUDA kernels (the texture travels each step: a few MB), else on the CPU.
+    const at::Device device =
+        scene_points.is_cuda() && raster::has_cuda_kernels() ? scene_points.device() : at::Device(at::kCPU);
+    const at::Tensor rgba =
+        raster::warp_texture(b.texture.to(device), b.rest_vertices.to(device), b.faces.to(device),
+                             scene_points.to(device, at::kFloat).contiguous(), b.options);
     return rgba.narrow(3, 0, 3) + (1.0 - rgba.narrow(3, 3, 1));
   }
   ANICLIPART_CHECK(scene_points.dim() == 3 && scene_points.size(2) == 2 && scene_points.size(1) == p.layout.point_count,
@@ -226,9 +230,9 @@ StepReport AnimationOptimizer::step(const GuidanceFn& guidance) {
   const at::Tensor v = m.value(gen);
   at::Tensor keypoints;
   const at::Tensor points = m.scene_points_from(v, &keypoints);
-  // With --device cuda and a build with the CUDA rasterizer the poses render on the GPU, where the
-  // guidance needs the frames anyway (the trajectories, MLP and ARAP stay on the CPU: they are small).
-  const bool gpu_render = o.device == "cuda" && raster::has_cuda_kernels() && !m.problem.bitmap;
+  // With --device cuda and a build with the CUDA kernels the poses render (vector) or warp (bitmap) on
+  // the GPU, where the guidance needs the frames anyway (trajectories, MLP and ARAP stay on the CPU).
+  const bool gpu_render = o.device == "cuda" && raster::has_cuda_kernels();
   const at::Tensor poses_rgb = render_poses(m.problem, gpu_render ? points.to(at::kCUDA) : points);
   const at::Tensor frames = motion::expand_to_frames(poses_rgb, m.problem.schedule);
   const GuidanceTerms g = guidance(frames, gen);

@@ -7,6 +7,7 @@ aniclipart_add_module(raster
     layer_geometry.cpp
     rasterize_cpu.cpp
     rasterize_emulated.cpp
+    warp_texture_emulated.cpp
     rasterize.cpp
     warp_texture_cpu.cpp
     warp_texture.cpp
@@ -26,7 +27,8 @@ if(ANICLIPART_WITH_CUDA OR ANICLIPART_CUDA_CHECK_ONLY)
     add_library(aniclipart_raster_cuda STATIC cuda_backend.cu)
   else()
     # Compile check only (no CUDA LibTorch to link against): the objects are built, never linked.
-    add_library(aniclipart_raster_cuda OBJECT cuda_backend.cu rasterize_cuda.cpp rasterize.cpp)
+    add_library(aniclipart_raster_cuda OBJECT cuda_backend.cu rasterize_cuda.cpp rasterize.cpp
+                warp_texture_cuda.cpp warp_texture.cpp)
     target_compile_definitions(aniclipart_raster_cuda PRIVATE ANICLIPART_WITH_CUDA C10_CUDA_NO_CMAKE_CONFIGURE_FILE)
     target_include_directories(aniclipart_raster_cuda PRIVATE ${CUDAToolkit_INCLUDE_DIRS})
     target_link_libraries(aniclipart_raster_cuda PRIVATE aniclipart_torch)
@@ -37,7 +39,7 @@ if(ANICLIPART_WITH_CUDA OR ANICLIPART_CUDA_CHECK_ONLY)
                                                           POSITION_INDEPENDENT_CODE ON)
 endif()
 if(ANICLIPART_WITH_CUDA)
-  target_sources(aniclipart_raster PRIVATE rasterize_cuda.cpp)
+  target_sources(aniclipart_raster PRIVATE rasterize_cuda.cpp warp_texture_cuda.cpp)
   target_compile_definitions(aniclipart_raster PUBLIC ANICLIPART_WITH_CUDA)
   target_link_libraries(aniclipart_raster PRIVATE aniclipart_raster_cuda CUDA::cudart)
 endif()

@@ -1,5 +1,5 @@
 // Exact box-filter coverage by signed-area accumulation (rendering-and-geometry.md §1.8 B).
-// Framework-free math shared by the CPU kernels (and later the CUDA ones): plain pointers, no tensors.
+// Framework-free math shared by the CPU kernels and the device ones (device_kernels.h): plain pointers.
 //
 // A CoverageGrid covers the pixels [x0, x0+w) × [y0, y0+h). For every edge a→b each row piece is
 // split at integer x; a piece inside cell cx with signed height Δy and mean in-cell offset f adds

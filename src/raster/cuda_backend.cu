@@ -1,4 +1,4 @@
-// CudaBackend: the device rasterizer's kernels (device_kernels.h) on a CUDA GPU. No LibTorch here:
+// CudaBackend: the device kernels (device_kernels.h, warp_device_kernels.h) on a CUDA GPU. No LibTorch here:
 // memory comes from the allocator the caller passes (rasterize_cuda.cpp hands in LibTorch's).
 #include <cuda_runtime.h>
 
@@ -9,6 +9,7 @@
 #include "aniclipart/core/error.h"
 #include "cuda_backend.h"
 #include "device_kernels.h"
+#include "warp_device_kernels.h"
 
 namespace aniclipart::raster::device {
 namespace {
@@ -83,9 +84,13 @@ int64_t CudaBackend::exclusive_scan(const int64_t* in, int64_t* out, int64_t n) 
   template void CudaBackend::launch<CompositePixels<T>>(int64_t, const CompositePixels<T>&); \
   template void CudaBackend::launch<CountTape<T>>(int64_t, const CountTape<T>&);             \
   template void CudaBackend::launch<BackwardPixels<T>>(int64_t, const BackwardPixels<T>&);   \
-  template void CudaBackend::launch<EdgeGradients<T>>(int64_t, const EdgeGradients<T>&);
+  template void CudaBackend::launch<EdgeGradients<T>>(int64_t, const EdgeGradients<T>&);            \
+  template void CudaBackend::launch<WarpCoverTriangles<T>>(int64_t, const WarpCoverTriangles<T>&);  \
+  template void CudaBackend::launch<WarpShadePixels<T>>(int64_t, const WarpShadePixels<T>&);        \
+  template void CudaBackend::launch<WarpBackwardPixels<T>>(int64_t, const WarpBackwardPixels<T>&);
 ANICLIPART_CUDA_KERNELS(float)
 ANICLIPART_CUDA_KERNELS(double)
 #undef ANICLIPART_CUDA_KERNELS
+template void CudaBackend::launch<WarpFillIds>(int64_t, const WarpFillIds&);
 
 }  // namespace aniclipart::raster::device

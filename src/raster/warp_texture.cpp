@@ -1,5 +1,5 @@
 // raster::warp_texture: the torch adapter (checks, allocation, autograd) over the CPU kernels of
-// warp_texture_cpu.cpp.
+// warp_texture_cpu.cpp and, in CUDA builds, the device kernels for CUDA tensors.
 #include "aniclipart/raster/warp_texture.h"
 
 #include <ATen/ATen.h>
@@ -8,7 +8,14 @@
 #include <cmath>
 
 #include "aniclipart/core/error.h"
+#include "aniclipart/raster/rasterize.h"  // has_cuda_kernels
 #include "warp_texture_cpu.h"
+#include "warp_texture_device.h"
+
+#ifdef ANICLIPART_WITH_CUDA
+#include <c10/cuda/CUDAGuard.h>
+#include <c10/cuda/CUDAStream.h>
+#endif
 
 namespace aniclipart::raster {
 
@@ -37,9 +44,11 @@ void check_inputs(const at::Tensor& texture, const at::Tensor& rest, const at::T
   ANICLIPART_CHECK((vertices.scalar_type() == at::kFloat || vertices.scalar_type() == at::kDouble) &&
                        texture.scalar_type() == vertices.scalar_type(),
                    "texture and vertices must both be float32 or both float64");
-  ANICLIPART_CHECK(texture.device().is_cpu() && rest.device().is_cpu() && faces.device().is_cpu() &&
-                       vertices.device().is_cpu(),
-                   "all tensors must be on the CPU (this build has CPU kernels only)");
+  const at::Device d = vertices.device();
+  ANICLIPART_CHECK(texture.device() == d && rest.device() == d && faces.device() == d,
+                   "texture, rest_vertices, faces and vertices must be on one device");
+  ANICLIPART_CHECK(d.is_cpu() || (d.is_cuda() && has_cuda_kernels()), "all tensors must be on the CPU",
+                   has_cuda_kernels() ? " or one CUDA device" : " (this build has CPU kernels only)", ", got ", d);
   if (faces.size(0) > 0) {
     const int64_t lo = faces.min().item<int64_t>(), hi = faces.max().item<int64_t>();
     ANICLIPART_CHECK(lo >= 0 && hi < rest.size(0), "face indices must lie in [0, ", rest.size(0), "), got ", lo, "..", hi);
@@ -70,6 +79,16 @@ class WarpTextureFunction : public torch::autograd::Function<WarpTextureFunction
     at::Tensor out = at::empty({g.frames, g.height, g.width, 4}, vertices.options());
     at::Tensor ids = at::empty({g.frames, g.height, g.width}, vertices.options().dtype(at::kInt));
     AT_DISPATCH_FLOATING_TYPES(vertices.scalar_type(), "warp_texture_forward", [&] {
+#ifdef ANICLIPART_WITH_CUDA
+      if (vertices.is_cuda()) {
+        const c10::cuda::CUDAGuard guard(vertices.device());
+        warp_texture_forward_cuda<scalar_t>(g, texture.data_ptr<scalar_t>(), rest_uv.data_ptr<scalar_t>(),
+                                            faces.data_ptr<int64_t>(), vertices.data_ptr<scalar_t>(),
+                                            out.data_ptr<scalar_t>(), ids.data_ptr<int32_t>(),
+                                            c10::cuda::getCurrentCUDAStream(vertices.device().index()).stream());
+        return;
+      }
+#endif
       warp_texture_forward_cpu<scalar_t>(g, texture.data_ptr<scalar_t>(), rest_uv.data_ptr<scalar_t>(),
                                          faces.data_ptr<int64_t>(), vertices.data_ptr<scalar_t>(),
                                          out.data_ptr<scalar_t>(), ids.data_ptr<int32_t>());
@@ -92,10 +111,22 @@ class WarpTextureFunction : public torch::autograd::Function<WarpTextureFunction
     const WarpGrid g = make_grid(texture, faces, vertices, o);
     const at::Tensor go = grads[0].contiguous();
     const bool want_v = ctx->needs_input_grad(1), want_t = ctx->needs_input_grad(0);
-    at::Tensor gv = want_v ? at::empty_like(vertices) : at::Tensor();
-    at::Tensor gt = want_t ? at::empty_like(texture) : at::Tensor();
+    at::Tensor gv = want_v ? at::zeros_like(vertices) : at::Tensor();
+    at::Tensor gt = want_t ? at::zeros_like(texture) : at::Tensor();
     if (want_v || want_t) {
       AT_DISPATCH_FLOATING_TYPES(vertices.scalar_type(), "warp_texture_backward", [&] {
+#ifdef ANICLIPART_WITH_CUDA
+        if (vertices.is_cuda()) {
+          const c10::cuda::CUDAGuard guard(vertices.device());
+          warp_texture_backward_cuda<scalar_t>(g, texture.data_ptr<scalar_t>(), rest_uv.data_ptr<scalar_t>(),
+                                               faces.data_ptr<int64_t>(), vertices.data_ptr<scalar_t>(),
+                                               ids.data_ptr<int32_t>(), go.data_ptr<scalar_t>(),
+                                               want_v ? gv.data_ptr<scalar_t>() : nullptr,
+                                               want_t ? gt.data_ptr<scalar_t>() : nullptr,
+                                               c10::cuda::getCurrentCUDAStream(vertices.device().index()).stream());
+          return;
+        }
+#endif
         warp_texture_backward_cpu<scalar_t>(g, texture.data_ptr<scalar_t>(), rest_uv.data_ptr<scalar_t>(),
                                             faces.data_ptr<int64_t>(), vertices.data_ptr<scalar_t>(),
                                             ids.data_ptr<int32_t>(), go.data_ptr<scalar_t>(),
@@ -114,7 +145,8 @@ at::Tensor warp_texture(const at::Tensor& texture, const at::Tensor& rest_vertic
   check_inputs(texture, rest_vertices, faces, vertices, options);
   // Texture points of the rest vertices (constants: no gradient flows to rest_vertices).
   const at::Tensor rest_uv = (rest_vertices.detach().to(at::kDouble) * options.texture_scale +
-                              at::tensor({options.texture_offset_x, options.texture_offset_y}, at::kDouble))
+                              at::tensor({options.texture_offset_x, options.texture_offset_y},
+                                         rest_vertices.options().dtype(at::kDouble)))
                                  .to(vertices.scalar_type())
                                  .contiguous();
   return WarpTextureFunction::apply(texture, vertices, rest_uv, faces.contiguous(), &options);

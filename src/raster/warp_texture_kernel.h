@@ -1,5 +1,5 @@
 // Per-triangle and per-pixel math of raster::warp_texture on raw numbers only (no tensors, no
-// allocation), shared by the CPU driver (warp_texture_cpu.cpp) and, later, a CUDA kernel.
+// allocation), shared by the CPU driver (warp_texture_cpu.cpp) and the device kernels (warp_device_kernels.h).
 // Coordinates: output pixels, x right, y down; texture points in texel units (texel i spans
 // [i, i + 1), centre i + ½).
 #pragma once

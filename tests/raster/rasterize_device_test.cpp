@@ -4,10 +4,10 @@
 // is compared with the CPU too (skipped otherwise).
 #include <ATen/ATen.h>
 #include <gtest/gtest.h>
-#include <torch/csrc/autograd/autograd.h>
 
 #include "aniclipart/core/error.h"
 #include "aniclipart/raster/rasterize.h"
+#include "device_agreement.h"
 #include "device_compare.h"
 #include "rasterize_device.h"
 #include "scene_builders.h"
@@ -68,23 +68,10 @@ TEST(rasterize_device, cuda_tensors_match_the_cpu) {
   if (!raster::has_cuda_kernels()) GTEST_SKIP() << "this build has no CUDA kernels";
   if (!at::hasCUDA()) GTEST_SKIP() << "no CUDA device";
   for (at::ScalarType dtype : {at::kDouble, at::kFloat}) {
-    const bool dbl = dtype == at::kDouble;
-    Case c = make_case(mixed_scene(), 96, 80, 4, dtype);
-    at::Tensor p_cpu = c.points.clone().requires_grad_(true), c_cpu = c.colors.clone().requires_grad_(true);
-    at::Tensor p_gpu = c.points.to(at::kCUDA).requires_grad_(true), c_gpu = c.colors.to(at::kCUDA).requires_grad_(true);
-    const at::Tensor out_cpu = raster::rasterize(c.layout, p_cpu, c_cpu);
-    const at::Tensor out_gpu = raster::rasterize(c.layout, p_gpu, c_gpu);
-    ASSERT_TRUE(out_gpu.is_cuda());
-    EXPECT_LE((out_gpu.cpu() - out_cpu).abs().max().item<double>(), dbl ? 1e-10 : 1e-5);
-    at::manual_seed(9);
-    const at::Tensor w = at::rand(out_cpu.sizes(), c.points.options());
-    torch::autograd::backward({(out_cpu * w).sum()});
-    torch::autograd::backward({(out_gpu * w.to(at::kCUDA)).sum()});
-    const at::Tensor gp = p_gpu.grad().cpu(), gc = c_gpu.grad().cpu();
-    ASSERT_TRUE(p_gpu.grad().is_cuda());
-    const double sp = std::max(1.0, p_cpu.grad().abs().max().item<double>());
-    const double sc = std::max(1.0, c_cpu.grad().abs().max().item<double>());
-    EXPECT_LE((gp - p_cpu.grad()).abs().max().item<double>(), (dbl ? 1e-9 : 1e-3) * sp);
-    EXPECT_LE((gc - c_cpu.grad()).abs().max().item<double>(), (dbl ? 1e-9 : 1e-3) * sc);
+    const test::Agreement a = test::rasterize_agreement(at::Device(at::kCUDA), dtype);
+    EXPECT_FALSE(a.vacuous);
+    EXPECT_LE(a.image, a.image_tol) << dtype;
+    EXPECT_LE(a.grad_a, a.grad_tol) << dtype << " (points)";
+    EXPECT_LE(a.grad_b, a.grad_tol) << dtype << " (colours)";
   }
 }

@@ -38,6 +38,8 @@ struct WarpTextureOptions {
 /// terms from pixels changing triangle are ignored (they vanish where the mapping is continuous
 /// across shared edges and the texture is transparent at the mesh boundary); w.r.t. `texture` when
 /// it requires grad (bilinear weights scattered back). The backward pass is not itself differentiable.
+/// Devices: all tensors on the CPU, or (raster::has_cuda_kernels()) all on one CUDA device, where
+/// every frame is warped at once by the device kernels (same results).
 /// Throws Error(Usage) for bad shapes, dtypes, devices or sizes, and for face indices out of range.
 at::Tensor warp_texture(const at::Tensor& texture, const at::Tensor& rest_vertices, const at::Tensor& faces,
                         const at::Tensor& vertices, const WarpTextureOptions& options);
