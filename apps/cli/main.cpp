@@ -1,6 +1,7 @@
 // aniclipart — the command-line tool. Exit codes: 0 success, 1 usage error, 2 bad input,
 // 3 internal error.
 #include <ATen/Parallel.h>
+#include <c10/util/Exception.h>
 #include <CLI/CLI.hpp>
 
 #include <algorithm>
@@ -58,6 +59,10 @@ int main(int argc, char** argv) {
   } catch (const aniclipart::Error& e) {
     std::fprintf(stderr, "aniclipart: error: %s\n", e.what());
     return e.exit_code();
+  } catch (const c10::Error& e) {
+    // LibTorch's own failures: its message without the C++ backtrace (which means nothing to users).
+    std::fprintf(stderr, "aniclipart: internal error (LibTorch): %s\n", e.what_without_backtrace());
+    return 3;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "aniclipart: internal error: %s\n", e.what());
     return 3;

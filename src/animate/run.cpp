@@ -187,6 +187,14 @@ c10::Device run_device(const AnimateOptions& o) {
   return o.device == "cuda" ? c10::Device(c10::kCUDA) : c10::Device(c10::kCPU);
 }
 
+// --device cuda needs a LibTorch with CUDA and a visible GPU: say so before anything is written.
+void require_device(const AnimateOptions& o) {
+  if (o.device == "cuda" && !at::hasCUDA())
+    throw usage_error(
+        "--device cuda: no CUDA device is available (this build's LibTorch has no CUDA support, or no GPU is "
+        "visible); use --device cpu, or build against a LibTorch with CUDA (README, build options)");
+}
+
 at::ScalarType run_dtype(const AnimateOptions& o) {
   const std::string d = effective_dtype(o);
   return d == "float16" ? at::kHalf : d == "bfloat16" ? at::kBFloat16 : at::kFloat;
@@ -275,6 +283,7 @@ RunResult optimise_folder(const fs::path& dir, const RunControl& control) {
   const std::string config_text = core::read_file(config_path);
   const AnimateOptions o = options_from_json(config_text, config_path);
   validate_options(o);
+  require_device(o);
   const anim::RiggedClipart rigged = anim::rigged_from_json(core::read_file(rig_path), rig_path);
   const AnimateProblem problem = make_problem(rigged, o, rig_path);
   AnimationOptimizer opt(problem, o);
@@ -345,6 +354,7 @@ RunResult optimise_folder(const fs::path& dir, const RunControl& control) {
 
 RunResult start_run(const AnimateOptions& options, const std::string& out_dir, const RunControl& control) {
   validate_options(options);
+  require_device(options);
   const fs::path dir(out_dir);
   if (exists_file(dir / "checkpoint.json"))
     throw usage_error(str_cat(out_dir, " already holds a run (checkpoint.json); continue it with --resume ", out_dir,

@@ -1,4 +1,5 @@
 // The `aniclipart animate` command: exit codes, the missing-model message, --resume rules, a short run.
+#include <ATen/Context.h>
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
@@ -66,6 +67,17 @@ TEST(animate_cli, usageErrors) {
   EXPECT_EQ(run_cli(dog_args() + " --model " + tiny() + " --deformation mls -o " + out_dir("bad"), "bad_def").code, 1);
   EXPECT_EQ(run_cli("--prompt x", "no_input").code, 1);
   EXPECT_EQ(run_cli("--resume " + out_dir("nothing"), "resume_nothing").code, 2);
+}
+
+TEST(animate_cli, cudaWithoutCudaIsOneClearUsageErrorAndWritesNothing) {
+  if (at::hasCUDA()) GTEST_SKIP() << "this machine has CUDA";
+  const std::string out = out_dir("no_cuda");
+  const Result r = run_cli(dog_args() + " --model " + tiny() + " --device cuda -o " + out, "no_cuda");
+  EXPECT_EQ(r.code, 1) << r.err;
+  EXPECT_NE(r.err.find("--device cuda"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("--device cpu"), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find("frame #"), std::string::npos) << "a LibTorch backtrace leaked: " << r.err;
+  EXPECT_FALSE(fs::exists(out)) << "nothing may be written";
 }
 
 TEST(animate_cli, stopAfterThenResumeCompletesTheRun) {
