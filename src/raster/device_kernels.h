@@ -98,20 +98,6 @@ ANICLIPART_HD inline void pixel_of(const Batch<T>& b, int64_t i, int& f, int& x,
   x = static_cast<int>(i % b.width);
 }
 
-/// Closes an opacity group: parent ← op·child + (1 − op·child_α)·parent (premultiplied RGBA).
-template <typename T>
-ANICLIPART_HD inline void close_group(const T child[4], T parent[4], T op) {
-  const T k = T(1) - op * child[3];
-  for (int c = 0; c < 4; ++c) parent[c] = op * child[c] + k * parent[c];
-}
-
-/// Paints colour k (premultiplied) with coverage α over the buffer: dst ← α·k + (1 − α·k_α)·dst.
-template <typename T>
-ANICLIPART_HD inline void paint_over(const T k[4], T alpha, T dst[4]) {
-  const T keep = T(1) - alpha * k[3];
-  for (int c = 0; c < 4; ++c) dst[c] = alpha * k[c] + keep * dst[c];
-}
-
 /// The layer's W̄ at pixel (x, y) of frame f, and whether its grid holds that pixel.
 template <typename T>
 ANICLIPART_HD inline bool layer_wbar(const Batch<T>& b, int f, int l, int x, int y, int64_t& cell) {
@@ -124,17 +110,8 @@ ANICLIPART_HD inline bool layer_wbar(const Batch<T>& b, int f, int l, int x, int
 /// Premultiplied colour of layer l at pixel (x, y); q receives the opacity-1 gradient colour.
 template <typename T>
 ANICLIPART_HD inline void layer_color(const Batch<T>& b, int l, int x, int y, T k[4], T q[4]) {
-  const T* c = b.colors + 4 * l;
-  if (!b.layer_info[l].gradient) {
-    k[0] = c[0] * c[3], k[1] = c[1] * c[3], k[2] = c[2] * c[3], k[3] = c[3];
-    return;
-  }
-  float g[4];
-  sample_paint(b.paints[l], b.stop_offsets, b.stop_colors, x + 0.5, y + 0.5, g);
-  for (int i = 0; i < 4; ++i) {
-    q[i] = T(g[i]);
-    k[i] = T(g[i]) * c[3];
-  }
+  layer_paint(b.colors + 4 * l, b.layer_info[l].gradient ? b.paints + l : nullptr, b.stop_offsets, b.stop_colors, x,
+              y, k, q);
 }
 
 /// Index: one polygon edge. Adds the edge's cover into its grid (atomically).

@@ -1,5 +1,6 @@
 // Paint sampling at a pixel centre: solid colours and linear/radial gradients with pad, reflect and
 // repeat spreads. Colours are interpolated in straight sRGB between stops and returned premultiplied.
+// Also the two compositing steps (paint over, close a group) the CPU and device kernels share.
 //
 // PaintParams + sample_paint are framework-free plain data and math, shared by the CPU kernels and
 // the CUDA ones (the stop table lives in separate arrays so the struct can be copied to a device);
@@ -103,6 +104,39 @@ ANICLIPART_HD inline void sample_paint(const PaintParams& p, const float* offset
   out[1] = c[1] * a_out;
   out[2] = c[2] * a_out;
   out[3] = a_out;
+}
+
+/// Premultiplied colour k of a layer at pixel (x, y) from its colour parameters c (straight RGBA,
+/// alpha including opacities): c premultiplied for a solid layer; for a gradient layer (`gradient`
+/// non-null, opacity 1) the gradient times c_α, with q receiving the gradient colour itself.
+template <typename T>
+ANICLIPART_HD inline void layer_paint(const T* c, const PaintParams* gradient, const float* offsets,
+                                      const float* colors, int x, int y, T k[4], T q[4]) {
+  if (!gradient) {
+    k[0] = c[0] * c[3], k[1] = c[1] * c[3], k[2] = c[2] * c[3], k[3] = c[3];
+    return;
+  }
+  float g[4];
+  sample_paint(*gradient, offsets, colors, x + 0.5, y + 0.5, g);
+  for (int i = 0; i < 4; ++i) {
+    q[i] = T(g[i]);
+    k[i] = T(g[i]) * c[3];
+  }
+}
+
+/// Compositing, premultiplied RGBA: paints colour k with coverage α over dst,
+/// dst ← α·k + (1 − α·k_α)·dst.
+template <typename T>
+ANICLIPART_HD inline void paint_over(const T k[4], T alpha, T dst[4]) {
+  const T keep = T(1) - alpha * k[3];
+  for (int c = 0; c < 4; ++c) dst[c] = alpha * k[c] + keep * dst[c];
+}
+
+/// Compositing: closes an opacity group, parent ← op·child + (1 − op·child_α)·parent.
+template <typename T>
+ANICLIPART_HD inline void close_group(const T child[4], T parent[4], T op) {
+  const T k = T(1) - op * child[3];
+  for (int c = 0; c < 4; ++c) parent[c] = op * child[c] + k * parent[c];
 }
 
 /// A paint prepared for sampling in output pixels, owning its stops (host side).

@@ -46,11 +46,10 @@ std::vector<PaintSampler> gradient_samplers(const RasterLayout& layout) {
 // `q` receives the opacity-1 gradient colour (for the alpha gradient) when the layer is a gradient.
 template <typename T>
 inline Px<T> layer_color(const LayerSpec& l, const PaintSampler& s, const T* c, int x, int y, Px<T>* q = nullptr) {
-  if (!l.gradient) return {c[0] * c[3], c[1] * c[3], c[2] * c[3], c[3]};
-  float g[4];
-  s.sample(x + 0.5, y + 0.5, g);
-  if (q) *q = {T(g[0]), T(g[1]), T(g[2]), T(g[3])};
-  return {T(g[0]) * c[3], T(g[1]) * c[3], T(g[2]) * c[3], T(g[3]) * c[3]};
+  Px<T> k, g{};
+  layer_paint(c, l.gradient ? &s.params : nullptr, s.offsets.data(), s.colors.data(), x, y, k.data(), g.data());
+  if (q) *q = g;
+  return k;
 }
 
 template <typename T>
@@ -96,10 +95,7 @@ void rasterize_forward_cpu(const RasterLayout& layout, const T* points, const T*
         const T op = T(layout.groups[chain.back()].first);
         const std::vector<T>& child = bufs.back();
         std::vector<T>& parent = bufs[bufs.size() - 2];
-        for (size_t i = 0; i < child.size(); i += 4) {
-          const T k = T(1) - op * child[i + 3];
-          for (int c = 0; c < 4; ++c) parent[i + c] = op * child[i + c] + k * parent[i + c];
-        }
+        for (size_t i = 0; i < child.size(); i += 4) close_group(child.data() + i, parent.data() + i, op);
         bufs.pop_back();
         chain.pop_back();
       };
@@ -122,9 +118,7 @@ void rasterize_forward_cpu(const RasterLayout& layout, const T* points, const T*
           if (!(alpha > T(0))) continue;
           const int x = g.x0 + i;
           const Px<T> k = layer_color(layout.layers[l], samplers[l], colors + 4 * l, x, y);
-          T* d = row + 4 * x;
-          const T keep = T(1) - alpha * k[3];
-          for (int c = 0; c < 4; ++c) d[c] = alpha * k[c] + keep * d[c];
+          paint_over(k.data(), alpha, row + 4 * x);
         }
       }
       while (!chain.empty()) pop();
@@ -211,8 +205,7 @@ void rasterize_backward_cpu(const RasterLayout& layout, const T* points, const T
           e.child = st.back();
           st.pop_back();
           e.before = st.back();
-          const T k = T(1) - op * e.child[3];
-          for (int c = 0; c < 4; ++c) st.back()[c] = op * e.child[c] + k * e.before[c];
+          close_group(e.child.data(), st.back().data(), op);
           tape.push_back(e);
           chain.pop_back();
         };
@@ -238,8 +231,7 @@ void rasterize_backward_cpu(const RasterLayout& layout, const T* points, const T
           e.alpha = alpha;
           e.slope = slope;
           const Px<T> k = layer_color(layout.layers[l], samplers[l], colors + 4 * l, x, y);
-          const T keep = T(1) - alpha * k[3];
-          for (int c = 0; c < 4; ++c) st.back()[c] = alpha * k[c] + keep * e.before[c];
+          paint_over(k.data(), alpha, st.back().data());
           tape.push_back(e);
         }
         if (tape.empty()) continue;
