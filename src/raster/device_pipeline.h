@@ -34,6 +34,7 @@ struct HostBatch {
   std::vector<double> vertices;   ///< [V, 2], frame by frame, layer by layer, polygon by polygon
   std::vector<Edge> edges;
   std::vector<GridRow> rows;
+  std::vector<int64_t> first_vertex;  ///< [F · L] the (frame, layer)'s first vertex in `vertices`
   int64_t wbar_size = 0;
 };
 
@@ -90,12 +91,17 @@ HostBatch<T> pack_batch(const RasterLayout& layout, const std::vector<std::vecto
     }
     h.paints.push_back(p);
   }
-  if (h.stop_offsets.empty()) h.stop_offsets.push_back(0), h.stop_colors.assign(4, 0.f);
+  if (h.stop_offsets.empty()) {  // the kernels always get a valid (unused) stop table
+    h.stop_offsets.push_back(0);
+    h.stop_colors.assign(4, 0.f);
+  }
   h.grids.resize(static_cast<size_t>(h.frames) * h.layers);
+  h.first_vertex.resize(h.grids.size());
   for (int f = 0; f < h.frames; ++f)
     for (int l = 0; l < h.layers; ++l) {
       const LayerGeometry<T>& g = geo[f][l];
       const int grid = f * h.layers + l;
+      h.first_vertex[grid] = static_cast<int64_t>(h.vertices.size() / 2);
       if (g.empty()) continue;
       GridBox& box = h.grids[grid];
       box.offset = h.wbar_size;
@@ -184,23 +190,14 @@ bool device_backward(B& be, const RasterLayout& layout, const T* points_host, in
   be.launch(static_cast<int64_t>(h.edges.size()), EdgeGradients<T>{b, k.gw, dv});
   std::vector<double> dv_host(2 * V);
   if (V > 0) be.download(dv_host.data(), dv, 2 * V);
-  // Unpack per (frame, layer) in packing order and go back to the control points.
-  std::vector<size_t> first_vertex(static_cast<size_t>(frames) * h.layers + 1, 0);
-  size_t next = 0;
-  for (int64_t f = 0; f < frames; ++f)
-    for (int l = 0; l < h.layers; ++l) {
-      first_vertex[f * h.layers + l] = next;
-      const LayerGeometry<T>& g = geo[f][l];
-      if (g.empty()) continue;
-      for (const auto& poly : g.polys) next += poly.size();
-    }
+  // Unpack per (frame, layer) and go back to the control points.
   at::parallel_for(0, frames, 1, [&](int64_t fb, int64_t fe) {
     std::vector<std::vector<svg::Vec2>> dvl;
     for (int64_t f = fb; f < fe; ++f)
       for (int l = 0; l < h.layers; ++l) {
         const LayerGeometry<T>& g = geo[f][l];
         if (g.empty()) continue;
-        size_t v = first_vertex[f * h.layers + l];
+        size_t v = static_cast<size_t>(h.first_vertex[f * h.layers + l]);
         dvl.resize(g.polys.size());
         for (size_t p = 0; p < g.polys.size(); ++p) {
           dvl[p].resize(g.polys[p].size());
