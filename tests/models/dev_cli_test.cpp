@@ -4,7 +4,6 @@
 #include <gtest/gtest.h>
 #include <torch/version.h>
 
-#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>

@@ -3,17 +3,13 @@
 #include <ATen/ATen.h>
 #include <gtest/gtest.h>
 
-#include <cstdio>
-#include <filesystem>
-#include <fstream>
-#include <sstream>
+#include <string>
 
 #include "aniclipart/models/io/safetensors.h"
 #include "parity_util.h"
 #include "support/cli_runner.h"
 #include "test_paths.h"
 
-namespace fs = std::filesystem;
 using aniclipart::models::SafetensorsFile;
 
 namespace {
