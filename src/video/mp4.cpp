@@ -14,28 +14,16 @@ extern "C" {
 
 #include "aniclipart/core/atomic_file.h"
 #include "aniclipart/core/error.h"
+#include "libav_handles.h"
 
 namespace aniclipart::video {
 namespace {
 
-std::string av_error(int code) {
-  char buf[AV_ERROR_MAX_STRING_SIZE] = {0};
-  av_strerror(code, buf, sizeof buf);
-  return buf;
-}
+using libav::CodecFree;
+using libav::FrameFree;
+using libav::PacketFree;
+using libav::SwsFree;
 
-struct CodecFree {
-  void operator()(AVCodecContext* c) const { avcodec_free_context(&c); }
-};
-struct FrameFree {
-  void operator()(AVFrame* f) const { av_frame_free(&f); }
-};
-struct PacketFree {
-  void operator()(AVPacket* p) const { av_packet_free(&p); }
-};
-struct SwsFree {
-  void operator()(SwsContext* s) const { sws_freeContext(s); }
-};
 // Output context: closes the file (if opened) and frees the context.
 struct OutputFree {
   void operator()(AVFormatContext* oc) const {
@@ -78,7 +66,7 @@ void write_mp4(const std::string& path, const std::vector<imageio::ImageRgba8>& 
   core::write_via_temp(path, [&](const std::string& tmp) {
     AVFormatContext* raw_oc = nullptr;
     int rc = avformat_alloc_output_context2(&raw_oc, nullptr, "mp4", tmp.c_str());
-    if (rc < 0 || !raw_oc) throw Error(ErrorKind::Internal, "write_mp4: no mp4 muxer: " + av_error(rc));
+    if (rc < 0 || !raw_oc) throw Error(ErrorKind::Internal, "write_mp4: no mp4 muxer: " + libav::error_text(rc));
     std::unique_ptr<AVFormatContext, OutputFree> oc(raw_oc);
     AVStream* st = avformat_new_stream(oc.get(), nullptr);
     if (!st) throw Error(ErrorKind::Internal, "write_mp4: out of memory");
@@ -100,19 +88,19 @@ void write_mp4(const std::string& path, const std::vector<imageio::ImageRgba8>& 
     av_dict_set(&copts.d, "preset", o.preset.c_str(), 0);
     av_dict_set(&copts.d, "crf", std::to_string(o.crf).c_str(), 0);
     rc = avcodec_open2(c.get(), codec, &copts.d);
-    if (rc < 0) throw Error(ErrorKind::Internal, "write_mp4: cannot open libx264: " + av_error(rc));
+    if (rc < 0) throw Error(ErrorKind::Internal, "write_mp4: cannot open libx264: " + libav::error_text(rc));
     rc = avcodec_parameters_from_context(st->codecpar, c.get());
-    if (rc < 0) throw Error(ErrorKind::Internal, "write_mp4: " + av_error(rc));
+    if (rc < 0) throw Error(ErrorKind::Internal, "write_mp4: " + libav::error_text(rc));
     st->time_base = tb;
     st->avg_frame_rate = rate;
     st->r_frame_rate = rate;
 
     rc = avio_open(&oc->pb, tmp.c_str(), AVIO_FLAG_WRITE);
-    if (rc < 0) throw input_error(path, "cannot write output: " + av_error(rc));
+    if (rc < 0) throw input_error(path, "cannot write output: " + libav::error_text(rc));
     DictFree mopts;
     av_dict_set(&mopts.d, "movflags", "+faststart", 0);
     rc = avformat_write_header(oc.get(), &mopts.d);
-    if (rc < 0) throw input_error(path, "cannot write MP4 header: " + av_error(rc));
+    if (rc < 0) throw input_error(path, "cannot write MP4 header: " + libav::error_text(rc));
 
     std::unique_ptr<SwsContext, SwsFree> sws(sws_getContext(ew, eh, AV_PIX_FMT_RGB24, ew, eh, AV_PIX_FMT_YUV420P,
                                                              SWS_BICUBIC | SWS_ACCURATE_RND | SWS_FULL_CHR_H_INP,
@@ -131,17 +119,17 @@ void write_mp4(const std::string& path, const std::vector<imageio::ImageRgba8>& 
     frame->color_range = AVCOL_RANGE_MPEG;
     frame->colorspace = AVCOL_SPC_BT709;
     rc = av_frame_get_buffer(frame.get(), 0);
-    if (rc < 0) throw Error(ErrorKind::Internal, "write_mp4: " + av_error(rc));
+    if (rc < 0) throw Error(ErrorKind::Internal, "write_mp4: " + libav::error_text(rc));
 
     auto drain = [&]() {
       while (true) {
         const int r = avcodec_receive_packet(c.get(), pkt.get());
         if (r == AVERROR(EAGAIN) || r == AVERROR_EOF) return;
-        if (r < 0) throw Error(ErrorKind::Internal, "write_mp4: encoding failed: " + av_error(r));
+        if (r < 0) throw Error(ErrorKind::Internal, "write_mp4: encoding failed: " + libav::error_text(r));
         av_packet_rescale_ts(pkt.get(), c->time_base, st->time_base);
         pkt->stream_index = st->index;
         const int wr = av_interleaved_write_frame(oc.get(), pkt.get());
-        if (wr < 0) throw input_error(path, "cannot write output: " + av_error(wr));
+        if (wr < 0) throw input_error(path, "cannot write output: " + libav::error_text(wr));
       }
     };
 
@@ -158,22 +146,22 @@ void write_mp4(const std::string& path, const std::vector<imageio::ImageRgba8>& 
           }
         }
       rc = av_frame_make_writable(frame.get());
-      if (rc < 0) throw Error(ErrorKind::Internal, "write_mp4: " + av_error(rc));
+      if (rc < 0) throw Error(ErrorKind::Internal, "write_mp4: " + libav::error_text(rc));
       const uint8_t* src[1] = {rgb.data()};
       const int src_stride[1] = {ew * 3};
       sws_scale(sws.get(), src, src_stride, 0, eh, frame->data, frame->linesize);
       frame->pts = static_cast<int64_t>(i);
       rc = avcodec_send_frame(c.get(), frame.get());
-      if (rc < 0) throw Error(ErrorKind::Internal, "write_mp4: encoding failed: " + av_error(rc));
+      if (rc < 0) throw Error(ErrorKind::Internal, "write_mp4: encoding failed: " + libav::error_text(rc));
       drain();
     }
     rc = avcodec_send_frame(c.get(), nullptr);
-    if (rc < 0) throw Error(ErrorKind::Internal, "write_mp4: encoding failed: " + av_error(rc));
+    if (rc < 0) throw Error(ErrorKind::Internal, "write_mp4: encoding failed: " + libav::error_text(rc));
     drain();
     rc = av_write_trailer(oc.get());
-    if (rc < 0) throw input_error(path, "cannot write output: " + av_error(rc));
+    if (rc < 0) throw input_error(path, "cannot write output: " + libav::error_text(rc));
     rc = avio_closep(&oc->pb);
-    if (rc < 0) throw input_error(path, "cannot write output: " + av_error(rc));
+    if (rc < 0) throw input_error(path, "cannot write output: " + libav::error_text(rc));
   });
 }
 

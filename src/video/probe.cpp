@@ -16,15 +16,15 @@ extern "C" {
 
 #include "aniclipart/core/atomic_file.h"
 #include "aniclipart/core/error.h"
+#include "libav_handles.h"
 
 namespace aniclipart::video {
 namespace {
 
-std::string av_error(int code) {
-  char buf[AV_ERROR_MAX_STRING_SIZE] = {0};
-  av_strerror(code, buf, sizeof buf);
-  return buf;
-}
+using libav::CodecFree;
+using libav::FrameFree;
+using libav::PacketFree;
+using libav::SwsFree;
 
 bool any_transparent(const imageio::ImageRgba8& f) {
   for (size_t i = 3; i < f.pixels.size(); i += 4)
@@ -79,27 +79,15 @@ DecodedVideo decode_webp(const std::string& path, const std::string& bytes, bool
 struct InputClose {
   void operator()(AVFormatContext* f) const { avformat_close_input(&f); }
 };
-struct CodecFree {
-  void operator()(AVCodecContext* c) const { avcodec_free_context(&c); }
-};
-struct FrameFree {
-  void operator()(AVFrame* f) const { av_frame_free(&f); }
-};
-struct PacketFree {
-  void operator()(AVPacket* p) const { av_packet_free(&p); }
-};
-struct SwsFree {
-  void operator()(SwsContext* s) const { sws_freeContext(s); }
-};
 
 DecodedVideo decode_av(const std::string& path, bool keep) {
   if (av_log_get_level() == AV_LOG_INFO) av_log_set_level(AV_LOG_ERROR);
   AVFormatContext* raw = nullptr;
   int rc = avformat_open_input(&raw, path.c_str(), nullptr, nullptr);
-  if (rc < 0) throw input_error(path, "cannot open as a video: " + av_error(rc));
+  if (rc < 0) throw input_error(path, "cannot open as a video: " + libav::error_text(rc));
   std::unique_ptr<AVFormatContext, InputClose> fmt(raw);
   rc = avformat_find_stream_info(fmt.get(), nullptr);
-  if (rc < 0) throw input_error(path, "cannot read the stream information: " + av_error(rc));
+  if (rc < 0) throw input_error(path, "cannot read the stream information: " + libav::error_text(rc));
   const int si = av_find_best_stream(fmt.get(), AVMEDIA_TYPE_VIDEO, -1, -1, nullptr, 0);
   if (si < 0) throw input_error(path, "has no video stream");
   AVStream* st = fmt->streams[si];
@@ -108,9 +96,9 @@ DecodedVideo decode_av(const std::string& path, bool keep) {
   std::unique_ptr<AVCodecContext, CodecFree> c(avcodec_alloc_context3(codec));
   if (!c) throw Error(ErrorKind::Internal, "probe_video: out of memory");
   rc = avcodec_parameters_to_context(c.get(), st->codecpar);
-  if (rc < 0) throw input_error(path, "bad codec parameters: " + av_error(rc));
+  if (rc < 0) throw input_error(path, "bad codec parameters: " + libav::error_text(rc));
   rc = avcodec_open2(c.get(), codec, nullptr);
-  if (rc < 0) throw input_error(path, "cannot open the decoder: " + av_error(rc));
+  if (rc < 0) throw input_error(path, "cannot open the decoder: " + libav::error_text(rc));
 
   DecodedVideo out;
   VideoInfo& v = out.info;
@@ -130,7 +118,7 @@ DecodedVideo decode_av(const std::string& path, bool keep) {
     while (true) {
       const int r = avcodec_receive_frame(c.get(), frame.get());
       if (r == AVERROR(EAGAIN) || r == AVERROR_EOF) return;
-      if (r < 0) throw input_error(path, str_cat("cannot decode frame ", v.frame_count, ": ", av_error(r)));
+      if (r < 0) throw input_error(path, str_cat("cannot decode frame ", v.frame_count, ": ", libav::error_text(r)));
       int64_t t = frame->best_effort_timestamp;
       if (t == AV_NOPTS_VALUE) t = pts.empty() ? 0 : pts.back() + (dur.back() > 0 ? dur.back() : 1);
       if (first_pts == AV_NOPTS_VALUE) first_pts = t;
@@ -173,13 +161,13 @@ DecodedVideo decode_av(const std::string& path, bool keep) {
     if (pkt->stream_index == si) {
       const int r = avcodec_send_packet(c.get(), pkt.get());
       av_packet_unref(pkt.get());
-      if (r < 0 && r != AVERROR(EAGAIN)) throw input_error(path, "corrupt video data: " + av_error(r));
+      if (r < 0 && r != AVERROR(EAGAIN)) throw input_error(path, "corrupt video data: " + libav::error_text(r));
       take();
     } else {
       av_packet_unref(pkt.get());
     }
   }
-  if (rc != AVERROR_EOF) throw input_error(path, "cannot read: " + av_error(rc));
+  if (rc != AVERROR_EOF) throw input_error(path, "cannot read: " + libav::error_text(rc));
   avcodec_send_packet(c.get(), nullptr);
   take();
   if (v.frame_count == 0) throw input_error(path, "has no decodable video frames");
