@@ -26,25 +26,50 @@ TransformerTemporalModel temporal(int64_t c, const Block3DOptions& o) {
   return TransformerTemporalModel(c, c / o.head_dim, o.head_dim, o.groups, o.tensor_options);
 }
 
+// Appends one layer to a block: resnets.j (in → out channels) and temp_convs.j, and with attention
+// attentions.j and temp_attentions.j.
+template <typename Block>
+void add_layer(Block& b, int64_t in_channels, int64_t out_channels, bool with_attention, double output_scale,
+               const Block3DOptions& o) {
+  b.resnets.emplace_back(in_channels, out_channels, o.temb_channels, o.groups, o.eps, output_scale, o.tensor_options);
+  b.temp_convs.emplace_back(out_channels, o.groups, o.tensor_options);
+  if (with_attention) {
+    b.attentions.push_back(spatial(out_channels, o));
+    b.temp_attentions.push_back(temporal(out_channels, o));
+  }
+}
+
+// Registers a block's layer lists under the checkpoint's names.
+template <typename Block>
+void register_layers(Block& b) {
+  register_list(b, "resnets", b.resnets);
+  register_list(b, "temp_convs", b.temp_convs);
+  if (!b.attentions.empty()) {
+    register_list(b, "attentions", b.attentions);
+    register_list(b, "temp_attentions", b.temp_attentions);
+  }
+}
+
+// Layer j of a block: resnet → temporal conv [→ spatial → temporal transformer]; x [N, C, H, W] → [N, out, H, W].
+template <typename Block>
+at::Tensor layer_forward(Block& b, size_t j, at::Tensor x, const at::Tensor& temb, const at::Tensor& context,
+                         int64_t num_frames) {
+  x = b.resnets[j]->forward(x, temb);
+  x = b.temp_convs[j]->forward(x, num_frames);
+  if (j < b.attentions.size()) {
+    x = b.attentions[j]->forward(x, context);
+    x = b.temp_attentions[j]->forward(x, num_frames);
+  }
+  return x;
+}
+
 }  // namespace
 
 DownBlock3DImpl::DownBlock3DImpl(int64_t in_channels, int64_t out_channels, int64_t num_layers, bool with_attention,
                                  bool add_downsample, int64_t downsample_padding, const Block3DOptions& o) {
-  for (int64_t j = 0; j < num_layers; ++j) {
-    resnets.emplace_back(j == 0 ? in_channels : out_channels, out_channels, o.temb_channels, o.groups, o.eps, 1.0,
-                         o.tensor_options);
-    temp_convs.emplace_back(out_channels, o.groups, o.tensor_options);
-    if (with_attention) {
-      attentions.push_back(spatial(out_channels, o));
-      temp_attentions.push_back(temporal(out_channels, o));
-    }
-  }
-  register_list(*this, "resnets", resnets);
-  register_list(*this, "temp_convs", temp_convs);
-  if (with_attention) {
-    register_list(*this, "attentions", attentions);
-    register_list(*this, "temp_attentions", temp_attentions);
-  }
+  for (int64_t j = 0; j < num_layers; ++j)
+    add_layer(*this, j == 0 ? in_channels : out_channels, out_channels, with_attention, 1.0, o);
+  register_layers(*this);
   if (add_downsample) {
     downsampler = Downsample2D(out_channels, downsample_padding, o.tensor_options);
     register_list(*this, "downsamplers", std::vector<Downsample2D>{downsampler});
@@ -54,12 +79,7 @@ DownBlock3DImpl::DownBlock3DImpl(int64_t in_channels, int64_t out_channels, int6
 at::Tensor DownBlock3DImpl::forward(at::Tensor x, const at::Tensor& temb, const at::Tensor& context,
                                     int64_t num_frames, std::vector<at::Tensor>& skips) {
   for (size_t j = 0; j < resnets.size(); ++j) {
-    x = resnets[j]->forward(x, temb);                               // [N, out, H, W]
-    x = temp_convs[j]->forward(x, num_frames);                      // [N, out, H, W]
-    if (!attentions.empty()) {
-      x = attentions[j]->forward(x, context);                       // [N, out, H, W]
-      x = temp_attentions[j]->forward(x, num_frames);               // [N, out, H, W]
-    }
+    x = layer_forward(*this, j, x, temb, context, num_frames);      // [N, out, H, W]
     skips.push_back(x);
   }
   if (downsampler) {
@@ -70,26 +90,15 @@ at::Tensor DownBlock3DImpl::forward(at::Tensor x, const at::Tensor& temb, const 
 }
 
 MidBlock3DImpl::MidBlock3DImpl(int64_t channels, double output_scale, const Block3DOptions& o) {
-  for (int j = 0; j < 2; ++j) {
-    resnets.emplace_back(channels, channels, o.temb_channels, o.groups, o.eps, output_scale, o.tensor_options);
-    temp_convs.emplace_back(channels, o.groups, o.tensor_options);
-  }
-  attentions.push_back(spatial(channels, o));
-  temp_attentions.push_back(temporal(channels, o));
-  register_list(*this, "resnets", resnets);
-  register_list(*this, "temp_convs", temp_convs);
-  register_list(*this, "attentions", attentions);
-  register_list(*this, "temp_attentions", temp_attentions);
+  add_layer(*this, channels, channels, true, output_scale, o);   // the attention follows the first resnet only
+  add_layer(*this, channels, channels, false, output_scale, o);
+  register_layers(*this);
 }
 
 at::Tensor MidBlock3DImpl::forward(at::Tensor x, const at::Tensor& temb, const at::Tensor& context,
                                    int64_t num_frames) {
-  x = resnets[0]->forward(x, temb);                                 // [N, C, H, W]
-  x = temp_convs[0]->forward(x, num_frames);                        // [N, C, H, W]
-  x = attentions[0]->forward(x, context);                           // [N, C, H, W]
-  x = temp_attentions[0]->forward(x, num_frames);                   // [N, C, H, W]
-  x = resnets[1]->forward(x, temb);                                 // [N, C, H, W]
-  return temp_convs[1]->forward(x, num_frames);                     // [N, C, H, W]
+  x = layer_forward(*this, 0, x, temb, context, num_frames);        // [N, C, H, W], with attention
+  return layer_forward(*this, 1, x, temb, context, num_frames);     // [N, C, H, W], without
 }
 
 UpBlock3DImpl::UpBlock3DImpl(int64_t in_channels, int64_t prev_out_channels, int64_t out_channels,
@@ -97,20 +106,9 @@ UpBlock3DImpl::UpBlock3DImpl(int64_t in_channels, int64_t prev_out_channels, int
   for (int64_t j = 0; j < num_layers; ++j) {
     const int64_t skip_channels = j == num_layers - 1 ? in_channels : out_channels;
     const int64_t x_channels = j == 0 ? prev_out_channels : out_channels;
-    resnets.emplace_back(x_channels + skip_channels, out_channels, o.temb_channels, o.groups, o.eps, 1.0,
-                         o.tensor_options);
-    temp_convs.emplace_back(out_channels, o.groups, o.tensor_options);
-    if (with_attention) {
-      attentions.push_back(spatial(out_channels, o));
-      temp_attentions.push_back(temporal(out_channels, o));
-    }
+    add_layer(*this, x_channels + skip_channels, out_channels, with_attention, 1.0, o);
   }
-  register_list(*this, "resnets", resnets);
-  register_list(*this, "temp_convs", temp_convs);
-  if (with_attention) {
-    register_list(*this, "attentions", attentions);
-    register_list(*this, "temp_attentions", temp_attentions);
-  }
+  register_layers(*this);
   if (add_upsample) {
     upsampler = Upsample2D(out_channels, o.tensor_options);
     register_list(*this, "upsamplers", std::vector<Upsample2D>{upsampler});
@@ -125,12 +123,7 @@ at::Tensor UpBlock3DImpl::forward(at::Tensor x, const at::Tensor& temb, const at
     at::Tensor skip = skips.back();                                 // [N, Cs, H, W]
     skips.pop_back();
     x = at::cat({x, skip}, 1);                                      // [N, Cx + Cs, H, W]
-    x = resnets[j]->forward(x, temb);                               // [N, out, H, W]
-    x = temp_convs[j]->forward(x, num_frames);                      // [N, out, H, W]
-    if (!attentions.empty()) {
-      x = attentions[j]->forward(x, context);                       // [N, out, H, W]
-      x = temp_attentions[j]->forward(x, num_frames);               // [N, out, H, W]
-    }
+    x = layer_forward(*this, j, x, temb, context, num_frames);      // [N, out, H, W]
   }
   if (upsampler) x = upsampler->forward(x, upsample_size);          // [N, out, 2H, 2W]
   return x;
