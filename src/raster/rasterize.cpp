@@ -14,7 +14,8 @@
 
 #ifdef ANICLIPART_WITH_CUDA
 #include <c10/cuda/CUDAGuard.h>
-#include <c10/cuda/CUDAStream.h>
+
+#include "torch_cuda.h"
 #endif
 
 namespace aniclipart::raster {
@@ -126,10 +127,6 @@ void check_inputs(const RasterLayout& layout, const at::Tensor& points, const at
                    points.device());
 }
 
-#ifdef ANICLIPART_WITH_CUDA
-void* current_stream(const at::Tensor& t) { return c10::cuda::getCurrentCUDAStream(t.device().index()).stream(); }
-#endif
-
 class RasterizeFunction : public torch::autograd::Function<RasterizeFunction> {
  public:
   static at::Tensor forward(torch::autograd::AutogradContext* ctx, const RasterLayout* layout, at::Tensor points,
@@ -146,7 +143,7 @@ class RasterizeFunction : public torch::autograd::Function<RasterizeFunction> {
       const at::Tensor host = points.to(at::kCPU).contiguous();  // the geometry is built on the host
       AT_DISPATCH_FLOATING_TYPES(points.scalar_type(), "rasterize_forward_cuda", [&] {
         rasterize_forward_cuda<scalar_t>(*layout, host.data_ptr<scalar_t>(), F, colors.data_ptr<scalar_t>(),
-                                         out.data_ptr<scalar_t>(), current_stream(points));
+                                         out.data_ptr<scalar_t>(), device::current_cuda_stream(points));
       });
       return out;
     }
@@ -179,7 +176,7 @@ class RasterizeFunction : public torch::autograd::Function<RasterizeFunction> {
       AT_DISPATCH_FLOATING_TYPES(points.scalar_type(), "rasterize_backward_cuda", [&] {
         rasterize_backward_cuda<scalar_t>(*layout, host.data_ptr<scalar_t>(), F, colors.data_ptr<scalar_t>(),
                                           g.data_ptr<scalar_t>(), gp_host.data_ptr<scalar_t>(),
-                                          gc_frames.data_ptr<scalar_t>(), current_stream(points));
+                                          gc_frames.data_ptr<scalar_t>(), device::current_cuda_stream(points));
       });
       return {at::Tensor(), gp_host.to(points.device()), gc_frames.sum(0)};
     }

@@ -1,9 +1,9 @@
 // The device rasterizer on a CUDA GPU (CUDA builds only): the host side of device_pipeline.h with
-// the CudaBackend, device memory from LibTorch's caching allocator (torch_cuda_allocator.h).
+// the CudaBackend, device memory from LibTorch's caching allocator (torch_cuda.h).
 #include "cuda_backend.h"
 #include "device_pipeline.h"
 #include "rasterize_device.h"
-#include "torch_cuda_allocator.h"
+#include "torch_cuda.h"
 
 namespace aniclipart::raster {
 

@@ -14,7 +14,8 @@
 
 #ifdef ANICLIPART_WITH_CUDA
 #include <c10/cuda/CUDAGuard.h>
-#include <c10/cuda/CUDAStream.h>
+
+#include "torch_cuda.h"
 #endif
 
 namespace aniclipart::raster {
@@ -85,7 +86,7 @@ class WarpTextureFunction : public torch::autograd::Function<WarpTextureFunction
         warp_texture_forward_cuda<scalar_t>(g, texture.data_ptr<scalar_t>(), rest_uv.data_ptr<scalar_t>(),
                                             faces.data_ptr<int64_t>(), vertices.data_ptr<scalar_t>(),
                                             out.data_ptr<scalar_t>(), ids.data_ptr<int32_t>(),
-                                            c10::cuda::getCurrentCUDAStream(vertices.device().index()).stream());
+                                            device::current_cuda_stream(vertices));
         return;
       }
 #endif
@@ -123,7 +124,7 @@ class WarpTextureFunction : public torch::autograd::Function<WarpTextureFunction
                                                ids.data_ptr<int32_t>(), go.data_ptr<scalar_t>(),
                                                want_v ? gv.data_ptr<scalar_t>() : nullptr,
                                                want_t ? gt.data_ptr<scalar_t>() : nullptr,
-                                               c10::cuda::getCurrentCUDAStream(vertices.device().index()).stream());
+                                               device::current_cuda_stream(vertices));
           return;
         }
 #endif

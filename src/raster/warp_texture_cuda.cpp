@@ -1,6 +1,6 @@
 // raster::warp_texture's device kernels on a CUDA GPU (CUDA builds only).
 #include "cuda_backend.h"
-#include "torch_cuda_allocator.h"
+#include "torch_cuda.h"
 #include "warp_texture_device.h"
 
 namespace aniclipart::raster {
