@@ -32,3 +32,12 @@ if(TARGET aniclipart_vector_anim)
   add_executable(bench_vector_anim vector_anim_bench.cpp)
   target_link_libraries(bench_vector_anim PRIVATE aniclipart_vector_anim aniclipart_svg benchmark::benchmark)
 endif()
+
+# Rig quality report (not a Google Benchmark): official examples and corpora, docs/rigging.md.
+if(TARGET aniclipart_rig AND TARGET aniclipart_svg)
+  add_executable(bench_rig_quality rig_quality.cpp)
+  target_link_libraries(bench_rig_quality PRIVATE aniclipart_rig aniclipart_svg aniclipart_imageio)
+  target_include_directories(bench_rig_quality PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+  target_compile_definitions(bench_rig_quality PRIVATE ANICLIPART_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                                                        ANICLIPART_SHARED_DIR="${ANICLIPART_SHARED_DIR}")
+endif()

@@ -94,7 +94,12 @@ void add_animate_command(CLI::App& app) {
   cmd->add_option("--skeleton", o.rig.skeleton, "bones: AniClipart *_skeleton.txt (0-based pairs)");
   cmd->add_option("--layers", o.rig.layers, "layers: AniClipart *_layer.json, or 'auto' (top-level groups)");
   cmd->add_option("--rig", o.rig.rig, "use this rig.json (from `aniclipart rig`) instead of rigging");
-  cmd->add_option("--rho", o.rig.rho, "short-bone collapse factor")->check(CLI::Range(0.0, 10.0));
+  cmd->add_option("--rho", o.rig.rho, "automatic keypoints: keep skeleton bends deviating more than rho x the local "
+                                      "half-width (larger: fewer keypoints)")->check(CLI::Range(0.0, 10.0));
+  cmd->add_option("--template", o.rig.rig_template,
+                  "automatic keypoints: 'human' = the 13-point person template, 'none' = template-free, 'auto' = "
+                  "human when the silhouette has a person's layout")
+      ->check(CLI::IsMember({"auto", "human", "none"}));
   cmd->add_option("--min-angle", o.rig.min_angle, "mesh minimum angle, degrees")->check(CLI::Range(1.0, 30.0));
   cmd->add_option("--max-area", o.rig.max_area, "mesh maximum triangle area, canvas px^2")->check(CLI::PositiveNumber);
   cmd->add_option("--canvas", o.rig.canvas, "normalized square canvas size, px")->check(CLI::Range(16.0, 4096.0));

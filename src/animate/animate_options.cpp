@@ -38,6 +38,8 @@ void validate_options(const AnimateOptions& o) {
        "--deformation must be arap, lbs or none, got '" + o.deformation + "'");
   need(o.handle_weight > 0, "--handle-weight must be positive");
   need(o.checkpoint_every >= 0 && o.preview_every >= 0, "--checkpoint-every and --preview-every must be >= 0");
+  need(o.rig.rig_template == "auto" || o.rig.rig_template == "human" || o.rig.rig_template == "none",
+       "--template must be auto, human or none, got '" + o.rig.rig_template + "'");
   need(o.device == "cpu" || o.device == "cuda", "--device must be cpu or cuda, got '" + o.device + "'");
   need(o.dtype == "auto" || o.dtype == "float32" || o.dtype == "float16" || o.dtype == "bfloat16",
        "--dtype must be auto, float32, float16 or bfloat16, got '" + o.dtype + "'");
@@ -101,7 +103,7 @@ std::string options_to_json(const AnimateOptions& o) {
   j["rig"] = {{"rig", o.rig.rig},         {"keypoints", o.rig.keypoints}, {"pose", o.rig.pose},
               {"skeleton", o.rig.skeleton}, {"layers", o.rig.layers},     {"rho", o.rig.rho},
               {"min_angle", o.rig.min_angle}, {"max_area", o.rig.max_area}, {"canvas", o.rig.canvas},
-              {"subdivide", o.rig.subdivide}};
+              {"subdivide", o.rig.subdivide}, {"template", o.rig.rig_template}};
   j["frames"] = o.frames;
   j["fps"] = o.fps;
   j["loop_count"] = o.loop_count;
@@ -170,6 +172,7 @@ AnimateOptions options_from_json(const std::string& text, const std::string& fil
       rget("max_area", o.rig.max_area);
       rget("canvas", o.rig.canvas);
       rget("subdivide", o.rig.subdivide);
+      rget("template", o.rig.rig_template);
     }
     get("frames", o.frames);
     get("fps", o.fps);

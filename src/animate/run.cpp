@@ -248,6 +248,7 @@ std::string make_rig_json(const AnimateOptions& o) {
   rig::RigInputOptions ro;
   ro.keypoints = a.keypoints, ro.pose = a.pose, ro.skeleton = a.skeleton, ro.layers = a.layers;
   ro.rho = a.rho, ro.min_angle = a.min_angle, ro.max_area = a.max_area, ro.canvas = a.canvas;
+  ro.rig_template = rig::rig_template_from_name(a.rig_template);
   ro.subdivide = a.subdivide;  // ignored for a PNG (bitmap clipart: rigged from its alpha, one layer)
   const rig::RiggedInput in = rig::rig_input_file(o.input, ro);
   return rig::rig_to_json(in.rig, in.scene_svg);

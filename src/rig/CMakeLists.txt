@@ -9,7 +9,9 @@ aniclipart_add_module(rig
     outline.cpp
     silhouette.cpp
     straight_skeleton.cpp
-    keypoint_collapse.cpp
+    medial_tree.cpp
+    human_template.cpp
+    detect_keypoints.cpp
     keypoint_files.cpp
     triangulate.cpp
     bind_points.cpp
@@ -19,6 +21,7 @@ aniclipart_add_module(rig
     overlay.cpp
     bitmap.cpp
     rig_input.cpp
+    rig_quality.cpp
   PUBLIC_DEPS aniclipart::core aniclipart::raster aniclipart::imageio
   PRIVATE_DEPS ${_rig_svg_dep} CGAL::CGAL ${OpenCV_LIBS} nlohmann_json::nlohmann_json pugixml::pugixml)
 target_include_directories(aniclipart_rig SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})

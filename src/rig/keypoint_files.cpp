@@ -1,6 +1,7 @@
 // AniClipart keypoint/skeleton files and COCO-17 pose JSON.
 #include "aniclipart/rig/keypoint_files.h"
 
+
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
@@ -11,6 +12,7 @@
 
 #include "aniclipart/core/atomic_file.h"
 #include "aniclipart/core/error.h"
+#include "aniclipart/rig/human_template.h"
 
 namespace aniclipart::rig {
 
@@ -144,7 +146,7 @@ Pose13 merge_coco17(const std::vector<svg::Vec2>& c) {
   p.points.push_back(face);
   for (int i = 5; i < 17; ++i) p.points.push_back(c[i]);
   // COCO bones without the face ones, re-indexed (−4), plus face to both shoulders (§6.2).
-  p.bones = {{11, 9}, {9, 7}, {12, 10}, {10, 8}, {7, 8}, {1, 7}, {2, 8}, {1, 2}, {1, 3}, {2, 4}, {3, 5}, {4, 6}, {0, 1}, {0, 2}};
+  p.bones = human_bones();
   return p;
 }
 

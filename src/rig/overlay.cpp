@@ -1,4 +1,5 @@
-// Rig overlay picture: clipart, meshes, bones and numbered keypoints (digits from a built-in font).
+// Rig overlay picture: clipart, meshes, bones, numbered keypoints (digits from a built-in font) and
+// their names (OpenCV's Hershey font) when the rig has any.
 #include "aniclipart/rig/overlay.h"
 
 #include <ATen/ATen.h>
@@ -85,6 +86,18 @@ imageio::ImageRgba8 render_rig_overlay(const svg::Scene& scene, const Rig& rig, 
     cv::circle(img, c, (radius - 1) * 8, cv::Scalar(255, 220, 0, 255), cv::FILLED, cv::LINE_AA, kShift);
     draw_number(img, static_cast<int>(i), c.x / 8 + radius + cell, c.y / 8 - radius - 4 * cell, cell,
                 cv::Scalar(0, 0, 0, 255), cv::Scalar(255, 255, 255, 255));
+  }
+  // Names beside the numbers (Hershey vector font: white halo, then dark ink).
+  if (!rig.keypoint_names.empty()) {
+    const double font = 0.3 * std::max(1.0, scale * 0.75);
+    for (size_t i = 0; i < rig.keypoints.size() && i < rig.keypoint_names.size(); ++i) {
+      const std::string& name = rig.keypoint_names[i];
+      if (name.empty()) continue;
+      const cv::Point c = pt(rig.keypoints[i]);
+      const cv::Point at(c.x / 8 + radius + cell, c.y / 8 + radius + 5 * cell);
+      cv::putText(img, name, at, cv::FONT_HERSHEY_SIMPLEX, font, cv::Scalar(255, 255, 255, 255), 3, cv::LINE_AA);
+      cv::putText(img, name, at, cv::FONT_HERSHEY_SIMPLEX, font, cv::Scalar(20, 20, 120, 255), 1, cv::LINE_AA);
+    }
   }
   return out;
 }

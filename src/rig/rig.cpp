@@ -1,15 +1,14 @@
-// The rigging pipeline: silhouette → keypoints (given or straight skeleton + collapse) → grown mesh
+// The rigging pipeline: silhouette → keypoints (given, or detected: detect_keypoints.cpp) → grown mesh
 // outline → quality mesh with keypoints as vertices → bound path points, per layer.
 #include "aniclipart/rig/rig.h"
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <tuple>
 
 #include "aniclipart/core/error.h"
-#include "aniclipart/rig/keypoint_collapse.h"
 #include "aniclipart/rig/silhouette.h"
-#include "aniclipart/rig/straight_skeleton.h"
 
 namespace aniclipart::rig {
 
@@ -83,25 +82,6 @@ void append_axis(const OutlinePolygon& poly, KeypointInput& kp) {
   }
 }
 
-// Splits the longest bone whose midpoint lies inside the outlines until there are `target` points.
-void split_bones_to(KeypointInput& kp, const std::vector<OutlinePolygon>& polys, size_t target) {
-  while (kp.keypoints.size() < target) {
-    int best = -1;
-    double len = 0;
-    for (size_t b = 0; b < kp.bones.size(); ++b) {
-      const svg::Vec2 p = kp.keypoints[kp.bones[b][0]], q = kp.keypoints[kp.bones[b][1]];
-      const double l = svg::length(p - q);
-      if (l > len && l > 1.0 && polygon_of(polys, 0.5 * (p + q)) >= 0) len = l, best = static_cast<int>(b);
-    }
-    if (best < 0) return;
-    const auto bone = kp.bones[best];
-    const int m = static_cast<int>(kp.keypoints.size());
-    kp.keypoints.push_back(0.5 * (kp.keypoints[bone[0]] + kp.keypoints[bone[1]]));
-    kp.bones[best] = {bone[0], m};
-    kp.bones.push_back({m, bone[1]});
-  }
-}
-
 struct LayerMesh {
   std::vector<OutlinePolygon> outlines;
   Mesh mesh;
@@ -154,6 +134,59 @@ void check_given_keypoints(const KeypointInput& given, const std::string& source
                                         k, ")"));
 }
 
+// Appends one layer's detected keypoints, bones, names and notes to the rig. The rig's template is
+// "human" when any layer used the person template.
+void append_detected(const KeypointInput& kp, const std::string& where, Rig& rig, RigLayer& layer) {
+  const int base = static_cast<int>(rig.keypoints.size());
+  const bool named = !kp.names.empty() || !rig.keypoint_names.empty();
+  if (named) rig.keypoint_names.resize(rig.keypoints.size());
+  for (size_t i = 0; i < kp.keypoints.size(); ++i) {
+    layer.keypoint_indices.push_back(static_cast<int>(rig.keypoints.size()));
+    rig.keypoints.push_back(kp.keypoints[i]);
+    if (named) rig.keypoint_names.push_back(kp.names.empty() ? std::string() : kp.names[i]);
+  }
+  for (const auto& b : kp.bones) rig.bones.push_back({b[0] + base, b[1] + base});
+  if (kp.rig_template == "human" || rig.rig_template.empty()) rig.rig_template = kp.rig_template;
+  for (const auto& n : kp.notes) rig.notes.push_back(where + n);
+  for (const auto& w : kp.warnings) rig.warnings.push_back(where + w);
+}
+
+// Automatic rigs: the keypoints of one mesh part form one tree. Parts the outline growth merged (two
+// silhouette parts closer than the dilation) or bridged carry one tree each; they are joined by a
+// bone between their closest keypoints.
+void join_trees_per_part(const std::vector<OutlinePolygon>& outlines, const RigLayer& layer, Rig& rig) {
+  const size_t n = layer.keypoint_indices.size();
+  std::vector<int> local(rig.keypoints.size(), -1);
+  for (size_t i = 0; i < n; ++i) local[layer.keypoint_indices[i]] = static_cast<int>(i);
+  std::vector<int> parent(n);
+  for (size_t i = 0; i < n; ++i) parent[i] = static_cast<int>(i);
+  auto find = [&](int a) {
+    while (parent[a] != a) a = parent[a] = parent[parent[a]];
+    return a;
+  };
+  for (const auto& b : rig.bones)
+    if (local[b[0]] >= 0 && local[b[1]] >= 0) parent[find(local[b[0]])] = find(local[b[1]]);
+  std::vector<int> part(n, -1);
+  for (size_t i = 0; i < n; ++i) part[i] = polygon_of(outlines, rig.keypoints[layer.keypoint_indices[i]]);
+  struct Link { double length; int a, b; };
+  std::vector<Link> links;
+  for (size_t i = 0; i < n; ++i)
+    for (size_t j = i + 1; j < n; ++j)
+      if (part[i] >= 0 && part[i] == part[j] && find(static_cast<int>(i)) != find(static_cast<int>(j)))
+        links.push_back({svg::length(rig.keypoints[layer.keypoint_indices[i]] - rig.keypoints[layer.keypoint_indices[j]]),
+                         static_cast<int>(i), static_cast<int>(j)});
+  std::sort(links.begin(), links.end(), [](const Link& l, const Link& r) {
+    return l.length != r.length ? l.length < r.length : std::tie(l.a, l.b) < std::tie(r.a, r.b);
+  });
+  for (const auto& l : links) {
+    const int ra = find(l.a), rb = find(l.b);
+    if (ra == rb) continue;
+    parent[ra] = rb;
+    const int ka = layer.keypoint_indices[l.a], kb = layer.keypoint_indices[l.b];
+    rig.bones.push_back({std::min(ka, kb), std::max(ka, kb)});
+  }
+}
+
 // Outline (grown around `contours` and the handles, parts with fewer than two handles bridged or
 // given their own axis handles) and quality mesh of one layer with its handles as vertices.
 // Appends automatic extra handles to rig.keypoints / rig.bones / layer.keypoint_indices.
@@ -176,7 +209,8 @@ void mesh_layer(const Mask& mask, const std::vector<svg::Contour>& contours, std
     if (round >= 3 || rich.empty()) {
       if (!given) {
         // Nothing to tie to: give each part its own axis handles.
-        KeypointInput extra{handles, {}};
+        KeypointInput extra;
+        extra.keypoints = handles;
         for (int pi : lacking) append_axis(outlines[pi], extra);
         const int base = static_cast<int>(rig.keypoints.size()) - static_cast<int>(handles.size());
         for (size_t i = handles.size(); i < extra.keypoints.size(); ++i) {
@@ -204,6 +238,7 @@ void mesh_layer(const Mask& mask, const std::vector<svg::Contour>& contours, std
     }
     rig.warnings.push_back(where + str_cat(lacking.size(), " mesh part(s) with fewer than two keypoints tied to a neighbour"));
   }
+  if (!given) join_trees_per_part(outlines, layer, rig);
   TriangulateOptions to;
   to.min_angle = o.min_angle;
   to.max_area = o.max_area;
@@ -226,82 +261,6 @@ std::vector<svg::Vec2> contour_points(const std::vector<svg::Contour>& contours)
   std::vector<svg::Vec2> pts;
   for (const auto& c : contours) pts.insert(pts.end(), c.points.begin(), c.points.end());
   return pts;
-}
-
-KeypointInput detect_keypoints(const svg::Scene& scene, const std::vector<int>& paths, const RigOptions& o) {
-  SilhouetteOptions so;
-  so.scale = o.raster_scale;
-  return keypoints_from_mask(render_silhouette(scene, paths, so), o);
-}
-
-KeypointInput keypoints_from_mask(const Mask& mask, const RigOptions& o) {
-  KeypointInput kp;
-  if (mask_empty(mask)) return kp;
-  std::vector<OutlinePolygon> outlines =
-      trace_outlines(open_mask(mask, 1), o.skeleton_epsilon, o.min_region_area, o.min_region_area);
-  if (outlines.empty()) outlines = trace_outlines(mask, o.skeleton_epsilon, 0.0, o.min_region_area);
-  if (outlines.empty()) return kp;
-  // Regions by decreasing area: the budget of max_keypoints goes to the largest first.
-  std::vector<size_t> order(outlines.size());
-  std::vector<double> area(outlines.size());
-  for (size_t i = 0; i < outlines.size(); ++i) {
-    order[i] = i;
-    area[i] = signed_area(outlines[i].outer);
-    for (const auto& h : outlines[i].holes) area[i] += signed_area(h);
-  }
-  std::stable_sort(order.begin(), order.end(), [&](size_t l, size_t r) { return area[l] > area[r]; });
-  SkeletonGraph graph;
-  std::vector<int> region_of;  // region of each graph node
-  for (size_t i : order) {
-    const SkeletonGraph g = interior_skeleton(outlines[i]);
-    const int base = static_cast<int>(graph.nodes.size());
-    graph.nodes.insert(graph.nodes.end(), g.nodes.begin(), g.nodes.end());
-    region_of.insert(region_of.end(), g.nodes.size(), static_cast<int>(i));
-    for (const auto& e : g.edges) graph.edges.push_back({e[0] + base, e[1] + base});
-  }
-  SkeletonGraph collapsed;
-  double rho = o.rho;
-  for (int attempt = 0; attempt < 6; ++attempt, rho *= 1.5) {
-    collapsed = collapse_short_edges(graph, rho, o.collapse_rounds);
-    if (static_cast<int>(collapsed.nodes.size()) <= o.max_keypoints) break;
-  }
-  // Collapse never joins two components, but a midpoint of a curved bone can fall outside the shape:
-  // such a node moves to the nearest skeleton vertex (skeleton vertices are inside).
-  std::vector<int> node_region(collapsed.nodes.size(), -1);
-  for (size_t n = 0; n < collapsed.nodes.size(); ++n) {
-    svg::Vec2& p = collapsed.nodes[n];
-    node_region[n] = polygon_of(outlines, p);
-    if (node_region[n] >= 0) continue;
-    double best = std::numeric_limits<double>::infinity();
-    svg::Vec2 q = p;
-    for (const auto& v : graph.nodes)
-      if (svg::length(v - p) < best) best = svg::length(v - p), q = v;
-    p = q;
-    node_region[n] = polygon_of(outlines, p);
-  }
-  const int budget = std::max(o.max_keypoints, 3);
-  std::vector<int> remap(collapsed.nodes.size(), -1);
-  for (size_t i : order) {
-    std::vector<int> nodes;
-    for (size_t n = 0; n < collapsed.nodes.size(); ++n)
-      if (node_region[n] == static_cast<int>(i)) nodes.push_back(static_cast<int>(n));
-    const int have = static_cast<int>(kp.keypoints.size());
-    if (nodes.size() >= 2) {
-      if (have + static_cast<int>(nodes.size()) > budget) continue;  // left to the mesh stage's bridges
-      for (int n : nodes) {
-        remap[n] = static_cast<int>(kp.keypoints.size());
-        kp.keypoints.push_back(collapsed.nodes[n]);
-      }
-    } else if (have + 3 <= budget) {
-      append_axis(outlines[i], kp);  // no usable skeleton: three points on the long axis
-    }
-  }
-  for (const auto& e : collapsed.edges)
-    if (remap[e[0]] >= 0 && remap[e[1]] >= 0) kp.bones.push_back({remap[e[0]], remap[e[1]]});
-  std::sort(kp.bones.begin(), kp.bones.end());
-  split_bones_to(kp, outlines, 3);
-  if (kp.keypoints.size() < 3) append_axis(outlines[order[0]], kp);
-  return kp;
 }
 
 Rig rig_scene(const svg::Scene& scene, const RigOptions& o, const KeypointInput* given,
@@ -335,6 +294,10 @@ Rig rig_scene(const svg::Scene& scene, const RigOptions& o, const KeypointInput*
     check_given_keypoints(*given, source);
     rig.keypoints = given->keypoints;
     rig.bones = given->bones;
+    rig.keypoint_names = given->names;
+    rig.rig_template = given->rig_template == "pose" ? "pose" : "given";
+  } else {
+    rig.rig_template.clear();
   }
   SilhouetteOptions so;
   so.scale = o.raster_scale;
@@ -353,12 +316,7 @@ Rig rig_scene(const svg::Scene& scene, const RigOptions& o, const KeypointInput*
     if (!given) {
       KeypointInput kp = keypoints_from_mask(mask, o);
       if (kp.keypoints.empty()) throw input_error(source, where + "no keypoint could be placed in the silhouette");
-      const int base = static_cast<int>(rig.keypoints.size());
-      for (const auto& p : kp.keypoints) {
-        layer.keypoint_indices.push_back(static_cast<int>(rig.keypoints.size()));
-        rig.keypoints.push_back(p);
-      }
-      for (const auto& b : kp.bones) rig.bones.push_back({b[0] + base, b[1] + base});
+      append_detected(kp, where, rig, layer);
     } else if (!spec.keypoint_indices.empty()) {
       layer.keypoint_indices = spec.keypoint_indices;
     } else {
@@ -398,6 +356,7 @@ Rig rig_scene(const svg::Scene& scene, const RigOptions& o, const KeypointInput*
     }
     rig.layers.push_back(std::move(layer));
   }
+  if (!rig.keypoint_names.empty()) rig.keypoint_names.resize(rig.keypoints.size());
   for (size_t p = 0; p < scene.paths.size(); ++p) {
     for (const auto& c : path_contours[p]) {
       rig.contours.push_back(c);
@@ -463,11 +422,14 @@ Rig rig_bitmap(const imageio::ImageRgba8& image, const RigOptions& o, const Keyp
     check_given_keypoints(*given, source);
     rig.keypoints = given->keypoints;
     rig.bones = given->bones;
+    rig.keypoint_names = given->names;
+    rig.rig_template = given->rig_template == "pose" ? "pose" : "given";
   } else {
     const KeypointInput kp = keypoints_from_mask(mask, o);
     if (kp.keypoints.empty()) throw input_error(source, "no keypoint could be placed in the silhouette");
-    rig.keypoints = kp.keypoints;
-    rig.bones = kp.bones;
+    rig.rig_template.clear();
+    append_detected(kp, "", rig, layer);
+    layer.keypoint_indices.clear();
   }
   std::vector<svg::Vec2> handles;
   for (size_t i = 0; i < rig.keypoints.size(); ++i) {
@@ -483,6 +445,7 @@ Rig rig_bitmap(const imageio::ImageRgba8& image, const RigOptions& o, const Keyp
   }
   mesh_layer(mask, {}, handles, given != nullptr, "", o, source, rig, layer);
   rig.layers.push_back(std::move(layer));
+  if (!rig.keypoint_names.empty()) rig.keypoint_names.resize(rig.keypoints.size());
   return rig;
 }
 

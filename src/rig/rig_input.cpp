@@ -7,6 +7,7 @@
 
 #include "aniclipart/core/error.h"
 #include "aniclipart/imageio/png.h"
+#include "aniclipart/rig/human_template.h"
 #include "aniclipart/rig/keypoint_files.h"
 #include "aniclipart/rig/layers.h"
 #include "aniclipart/svg/normalize.h"
@@ -31,11 +32,14 @@ KeypointInput given_keypoints(const RigInputOptions& o, double frame_width, doub
     const Pose13 pose = read_coco_pose_file(o.pose);
     given.keypoints = frame_to_canvas(pose.points, 0, 0, frame_width, frame_height, o.canvas);
     given.bones = pose.bones;
+    given.names = human_keypoint_names();
+    given.rig_template = "pose";
     have = true;
   }
   if (!o.skeleton.empty()) {
     if (!have) throw usage_error("--skeleton needs --keypoints or --pose (automatic rigs make their own bones)");
     given.bones = read_skeleton_file(o.skeleton, static_cast<int>(given.keypoints.size()));
+    if (given.rig_template == "pose") given.rig_template = "given";  // other bones: the names may not fit them
   }
   return given;
 }
@@ -43,6 +47,7 @@ KeypointInput given_keypoints(const RigInputOptions& o, double frame_width, doub
 RigOptions rig_options(const RigInputOptions& o) {
   RigOptions r;
   r.rho = o.rho;
+  r.rig_template = o.rig_template;
   r.min_angle = o.min_angle;
   r.max_area = o.max_area;
   r.subdivide = o.subdivide;

@@ -111,7 +111,9 @@ std::string rig_to_json(const Rig& rig, const std::string& normalized_svg) {
   j["subdivided"] = rig.subdivided;
   j["min_angle"] = rig.min_angle;
   j["max_area"] = rig.max_area;
+  j["template"] = rig.rig_template;
   j["keypoints"] = points_json(rig.keypoints);
+  if (!rig.keypoint_names.empty()) j["keypoint_names"] = rig.keypoint_names;
   json bones = json::array();
   for (const auto& b : rig.bones) bones.push_back({b[0], b[1]});
   j["bones"] = bones;
@@ -141,6 +143,7 @@ std::string rig_to_json(const Rig& rig, const std::string& normalized_svg) {
   for (const auto& b : rig.bindings) binds.push_back({b.layer, b.triangle, b.weights[0], b.weights[1], b.weights[2]});
   j["bindings"] = binds;
   j["warnings"] = rig.warnings;
+  j["notes"] = rig.notes;
   if (!normalized_svg.empty()) j["scene_svg"] = normalized_svg;
   if (is_bitmap_rig(rig)) {
     const BitmapSource& b = rig.bitmap;
@@ -173,6 +176,13 @@ Rig rig_from_json(const std::string& text, const std::string& file) {
     r.min_angle = j.value("min_angle", 20.0);
     r.automatic = j.value("automatic", false);
     r.subdivided = j.value("subdivided", false);
+    r.rig_template = j.value("template", std::string(r.automatic ? "none" : "given"));
+    if (j.contains("keypoint_names")) {
+      r.keypoint_names = j["keypoint_names"].get<std::vector<std::string>>();
+      if (r.keypoint_names.size() != r.keypoints.size())
+        throw input_error(file, str_cat("\"keypoint_names\" has ", r.keypoint_names.size(), " names for ",
+                                        r.keypoints.size(), " keypoints"));
+    }
     for (const auto& l : need(j, "layers", file)) {
       RigLayer layer;
       layer.name = l.value("name", std::string());
@@ -201,6 +211,7 @@ Rig rig_from_json(const std::string& text, const std::string& file) {
       r.bindings.push_back(pb);
     }
     if (j.contains("warnings")) r.warnings = j["warnings"].get<std::vector<std::string>>();
+    if (j.contains("notes")) r.notes = j["notes"].get<std::vector<std::string>>();
     if (j.contains("source")) {
       const json& src = j["source"];
       const std::string kind = need(src, "kind", file).get<std::string>();

@@ -1,11 +1,10 @@
-// Unit tests of the geometric stages: collapse rules, skeleton, triangulation, binding, subdivision.
+// Unit tests of the geometric stages: skeleton, triangulation, binding, subdivision.
 #include <gtest/gtest.h>
 
 #include <cmath>
 
 #include "aniclipart/core/error.h"
 #include "aniclipart/rig/bind_points.h"
-#include "aniclipart/rig/keypoint_collapse.h"
 #include "aniclipart/rig/silhouette.h"
 #include "aniclipart/rig/straight_skeleton.h"
 #include "aniclipart/rig/triangulate.h"
@@ -16,39 +15,6 @@ namespace {
 
 OutlinePolygon rect(double x0, double y0, double x1, double y1) {
   return {{{x0, y0}, {x1, y0}, {x1, y1}, {x0, y1}}, {}};  // positive signed area on raw numbers
-}
-
-TEST(CollapseShortEdges, JunctionKeepsItsPositionAndTerminalWins) {
-  // A star: centre 0 with long arms 1, 2 and a short arm 3; and a short end bone on arm 1 (1–4).
-  SkeletonGraph g;
-  g.nodes = {{0, 0}, {10, 0}, {-10, 0}, {0, 1}, {10.5, 0}};
-  g.edges = {{0, 1}, {0, 2}, {0, 3}, {1, 4}};
-  const SkeletonGraph c = collapse_short_edges(g, 0.75, 10);
-  // (0,3): junction (deg 3) vs terminal → junction kept at (0,0). (1,4): (2,1) → terminal position.
-  ASSERT_EQ(c.nodes.size(), 3u);
-  EXPECT_EQ(c.edges.size(), 2u);
-  bool has_origin = false, has_tip = false;
-  for (const auto& p : c.nodes) {
-    has_origin = has_origin || (p.x == 0 && p.y == 0);
-    has_tip = has_tip || (p.x == 10.5 && p.y == 0);
-  }
-  EXPECT_TRUE(has_origin);
-  EXPECT_TRUE(has_tip);
-}
-
-TEST(CollapseShortEdges, MidpointForTwoTwoAndIsolatedBoneKept) {
-  SkeletonGraph chain;
-  chain.nodes = {{0, 0}, {10, 0}, {11, 0}, {21, 0}};
-  chain.edges = {{0, 1}, {1, 2}, {2, 3}};
-  const SkeletonGraph c = collapse_short_edges(chain, 0.75, 10);
-  ASSERT_EQ(c.nodes.size(), 3u);
-  bool mid = false;
-  for (const auto& p : c.nodes) mid = mid || (p.x == 10.5);
-  EXPECT_TRUE(mid);
-  SkeletonGraph bone;
-  bone.nodes = {{0, 0}, {0.1, 0}};
-  bone.edges = {{0, 1}};
-  EXPECT_EQ(collapse_short_edges(bone, 100, 10).nodes.size(), 2u);
 }
 
 TEST(InteriorSkeleton, RectangleGivesItsMedialSegment) {

@@ -26,6 +26,7 @@ struct RigInputs {
   std::string skeleton;   ///< *_skeleton.txt (needs keypoints or pose), or empty
   std::string layers;     ///< *_layer.json, "auto", or empty
   double rho = 0.75, min_angle = 20, max_area = 30, canvas = 256;
+  std::string rig_template = "auto";  ///< automatic keypoints: person template auto|human|none
   bool subdivide = true;  ///< split path segments at mesh edges (official need_subdivide, on in the scripts)
 };
 

@@ -43,16 +43,30 @@ struct Rig {
   double min_angle = 20, max_area = 30;         ///< the mesh quality bounds asked for
   bool automatic = true;                        ///< keypoints detected (true) or given (false)
   bool subdivided = false;                      ///< path segments were split at mesh edges
+  std::string rig_template = "none";            ///< how the keypoints were placed: "human" (the 13-point person
+                                                ///< template), "none" (template-free), "given" (files), "pose" (COCO pose)
+  std::vector<std::string> keypoint_names;      ///< #K names ("head", "left_elbow", …), or empty when unnamed
   std::vector<RigLayer> layers;                 ///< at least one
   std::vector<svg::Contour> contours;           ///< the bound contours, all paths in order (after subdivision)
   std::vector<int> contour_path;                ///< path index of each contour
   std::vector<PointBinding> bindings;           ///< one per point of `contours`, in order
-  std::vector<std::string> warnings;            ///< repairs made, one line each
+  std::vector<std::string> warnings;            ///< repairs made and templates refused, one line each
+  std::vector<std::string> notes;               ///< how the keypoints were chosen (template decision), one line each
 };
 
+/// Which keypoint layout automatic rigs use: the person template when the silhouette has a person's
+/// layout (Auto), always tried (Human: a warning says why when it cannot be fitted), or never (None).
+enum class RigTemplate { Auto, Human, None };
+
+/// "auto", "human" or "none" → RigTemplate; throws usage_error naming the accepted values otherwise.
+RigTemplate rig_template_from_name(const std::string& name);
+/// The name of a RigTemplate ("auto", "human", "none").
+std::string rig_template_name(RigTemplate t);
+
 struct RigOptions {
-  double rho = 0.75;             ///< short-edge collapse factor (× mean bone length)
-  int collapse_rounds = 10;      ///< at most this many collapse rounds
+  double rho = 0.75;             ///< simplification strength: a skeleton branch keeps a bend deviating more than
+                                 ///< rho × the local inscribed radius from its chord (larger → fewer keypoints)
+  RigTemplate rig_template = RigTemplate::Auto;  ///< automatic rigs: person template (docs/rigging.md)
   double min_angle = 20;         ///< mesh minimum angle, degrees
   double max_area = 30;          ///< mesh maximum triangle area, canvas px²
   double raster_scale = 2;       ///< silhouette rendered at this × the canvas
@@ -70,6 +84,10 @@ struct RigOptions {
 struct KeypointInput {
   std::vector<svg::Vec2> keypoints;       ///< #K by 2, canvas pixels
   std::vector<std::array<int, 2>> bones;  ///< #B by 2 (may be empty)
+  std::vector<std::string> names;         ///< #K keypoint names, or empty
+  std::string rig_template = "none";      ///< "human", "none", "given" or "pose" (Rig::rig_template)
+  std::vector<std::string> notes;         ///< why a template was or was not used (become Rig::notes)
+  std::vector<std::string> warnings;      ///< a template asked for and refused, with why (become Rig::warnings)
 };
 
 /// Rigs `scene` (normalized: canvas pixels). `keypoints` null → automatic keypoints (straight

@@ -17,6 +17,7 @@ struct RigInputOptions {
   std::string skeleton;    ///< *_skeleton.txt (needs keypoints or pose), or empty
   std::string layers;      ///< *_layer.json, "auto" (top-level groups), or empty; SVG only
   double rho = 0.75, min_angle = 20, max_area = 30;
+  RigTemplate rig_template = RigTemplate::Auto;  ///< automatic keypoints: person template auto|human|none
   double canvas = 256;     ///< the square canvas size (px)
   bool subdivide = false;  ///< split path segments at mesh edges (SVG only; ignored for a PNG)
 };

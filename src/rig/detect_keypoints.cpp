@@ -1,0 +1,359 @@
+// Automatic keypoints of a silhouette: per connected part one medial tree, pruned, then either the
+// person template or the template-free keypoints (limb ends, junctions, bends) with bones along
+// the tree that stay inside the shape.
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <limits>
+
+#include "aniclipart/core/error.h"
+#include "aniclipart/rig/human_template.h"
+#include "aniclipart/rig/overlay.h"
+#include "aniclipart/rig/medial_tree.h"
+#include "aniclipart/rig/rig.h"
+#include "aniclipart/rig/silhouette.h"
+
+namespace aniclipart::rig {
+
+namespace {
+
+// Tuning of the template-free keypoints (docs/rigging.md, "Automatic keypoints").
+static const double kSpurRatio = std::getenv("T_kSpurRatio") ? std::atof(std::getenv("T_kSpurRatio")) : 0.8;         // a limb end is kept when it sticks out ≥ this × the junction radius
+static const double kSpurMin = std::getenv("T_kSpurMin") ? std::atof(std::getenv("T_kSpurMin")) : 4.0;           // … and ≥ this many canvas px
+constexpr double kJunctionRatio = 1.0;     // junctions closer than this × their radius are one
+static const double kSpurArea = std::getenv("T_kSpurArea") ? std::atof(std::getenv("T_kSpurArea")) : 0.0;
+static const double kMinBoneR = std::getenv("T_kMinBoneR") ? std::atof(std::getenv("T_kMinBoneR")) : 0.0;
+static const double kZipRatio = std::getenv("T_kZipRatio") ? std::atof(std::getenv("T_kZipRatio")) : 3.0;
+static const double kZipMerge = std::getenv("T_kZipMerge") ? std::atof(std::getenv("T_kZipMerge")) : 2.0;
+static const double kMaxBone = std::getenv("T_kMaxBone") ? std::atof(std::getenv("T_kMaxBone")) : 0.6;           // bones longer than this × √(part area) are split evenly along the tree
+static const double kMinBone = std::getenv("T_kMinBone") ? std::atof(std::getenv("T_kMinBone")) : 0.15;          // inner bones shorter than this × √(part area) are contracted
+constexpr double kBendMin = 2.0;           // a bend deviates ≥ this many px from its chord
+constexpr double kBoneInside = 0.95;       // a bone less inside than this is split along the tree
+constexpr double kSmallPartShare = 0.004;  // parts below this share of the largest (or kSmallPartArea) get no keypoints
+constexpr double kSmallPartArea = 12;      // canvas px²
+
+// One part's keypoints (part-local indices) and bones.
+struct PartKeypoints {
+  std::vector<svg::Vec2> points;
+  std::vector<std::array<int, 2>> bones;
+  std::vector<std::string> names;
+};
+
+// Three points on the long axis of a part without a usable skeleton (a disc, a blob): the deepest
+// pixel and the two core pixels (depth ≥ ½ the deepest) farthest apart, chained end–centre–end.
+PartKeypoints axis_keypoints(const ShapePart& part) {
+  struct Sample { svg::Vec2 p; double depth; };
+  std::vector<Sample> samples;
+  double deepest = 0;
+  svg::Vec2 c{0, 0};
+  for (int y = 0; y < part.mask.height; ++y)
+    for (int x = 0; x < part.mask.width; ++x) {
+      const size_t i = static_cast<size_t>(y) * part.mask.width + x;
+      if (!part.mask.pixels[i]) continue;
+      const svg::Vec2 p = part.mask.to_canvas(x + 0.5, y + 0.5);
+      samples.push_back({p, part.depth[i]});
+      if (part.depth[i] > deepest) deepest = part.depth[i], c = p;
+    }
+  PartKeypoints out;
+  if (samples.empty()) return out;
+  auto farthest = [&](svg::Vec2 from) {
+    svg::Vec2 best = from;
+    double d = 0;
+    for (const auto& s : samples)
+      if (s.depth >= 0.5 * deepest && svg::length(s.p - from) > d + 1e-9) d = svg::length(s.p - from), best = s.p;
+    return best;
+  };
+  const svg::Vec2 a = farthest(c), b = farthest(a);
+  const double min_sep = 1.0;
+  if (svg::length(a - c) > min_sep) out.points.push_back(a);
+  out.points.push_back(c);
+  if (svg::length(b - c) > min_sep && svg::length(b - a) > min_sep) out.points.push_back(b);
+  for (size_t i = 1; i < out.points.size(); ++i) out.bones.push_back({static_cast<int>(i) - 1, static_cast<int>(i)});
+  if (out.points.size() < 2) out = {};
+  return out;
+}
+
+// Contracts bones shorter than `min_length`, shortest first, into the end of higher degree (the
+// midpoint for two of equal degree; a short limb end goes into its inner neighbour), when every bone
+// of the merged keypoint stays ≥ kBoneInside inside the part. Keeps a tree a tree.
+void contract_short_bones(PartKeypoints& kp, const ShapePart& part, double min_length) {
+  while (true) {
+    const size_t n = kp.points.size();
+    std::vector<int> degree(n, 0);
+    for (const auto& b : kp.bones) ++degree[b[0]], ++degree[b[1]];
+    std::vector<size_t> order(kp.bones.size());
+    for (size_t i = 0; i < order.size(); ++i) order[i] = i;
+    auto len = [&](size_t b) { return svg::length(kp.points[kp.bones[b][0]] - kp.points[kp.bones[b][1]]); };
+    std::stable_sort(order.begin(), order.end(), [&](size_t l, size_t r) { return len(l) < len(r); });
+    bool merged = false;
+    for (size_t bi : order) {
+      const int a = kp.bones[bi][0], c = kp.bones[bi][1];
+      const double local = kMinBoneR * std::max(part.radius_at(kp.points[a]), part.radius_at(kp.points[c]));
+      if (len(bi) >= std::max(min_length, local)) continue;
+      if (degree[a] < 2 && degree[c] < 2) continue;  // an isolated bone keeps its two points
+      const svg::Vec2 at = degree[a] > degree[c] ? kp.points[a] : degree[c] > degree[a] ? kp.points[c]
+                                                                                         : 0.5 * (kp.points[a] + kp.points[c]);
+      bool inside = part.contains(at);
+      for (const auto& b : kp.bones) {
+        if (!inside) break;
+        if ((b[0] == a || b[0] == c) != (b[1] == a || b[1] == c)) {
+          const int other = (b[0] == a || b[0] == c) ? b[1] : b[0];
+          inside = part.inside_fraction(at, kp.points[other]) >= kBoneInside;
+        }
+      }
+      if (!inside) continue;
+      // c goes into a; indices above c shift down.
+      kp.points[a] = at;
+      std::vector<std::array<int, 2>> bones;
+      for (auto b : kp.bones) {
+        for (int& e : b) e = e == c ? a : e;
+        if (b[0] == b[1]) continue;
+        for (int& e : b) e = e > c ? e - 1 : e;
+        bones.push_back({std::min(b[0], b[1]), std::max(b[0], b[1])});
+      }
+      kp.points.erase(kp.points.begin() + c);
+      if (!kp.names.empty()) kp.names.erase(kp.names.begin() + c);
+      std::sort(bones.begin(), bones.end());
+      bones.erase(std::unique(bones.begin(), bones.end()), bones.end());
+      kp.bones = std::move(bones);
+      merged = true;
+      break;
+    }
+    if (!merged) return;
+  }
+}
+
+// Template-free keypoints of one part: every node of degree ≠ 2 of the pruned tree, and along each
+// branch the vertices where it bends by more than `tolerance` × the local radius (Douglas–Peucker
+// with a width-relative tolerance); bones follow the branches and are split along them until each
+// is ≥ kBoneInside inside the part.
+PartKeypoints free_keypoints(const MedialTree& tree, const ShapePart& part, double tolerance) {
+  if (tree.nodes.size() < 2) return axis_keypoints(part);
+  const double max_bone = kMaxBone * std::sqrt(part.area) * tolerance / 0.75;
+  const auto adj = tree.neighbours();
+  std::vector<int> index(tree.nodes.size(), -1);
+  PartKeypoints out;
+  auto keep = [&](int v) {
+    if (index[v] < 0) {
+      index[v] = static_cast<int>(out.points.size());
+      out.points.push_back(tree.nodes[v]);
+    }
+    return index[v];
+  };
+  auto deviation = [&](int v, int a, int b) {
+    const svg::Vec2 d = tree.nodes[b] - tree.nodes[a], q = tree.nodes[v] - tree.nodes[a];
+    const double L = svg::length(d);
+    return L > 1e-9 ? std::abs(q.x * d.y - q.y * d.x) / L : svg::length(q);
+  };
+  for (const auto& branch : tree_branches(tree)) {
+    // Douglas–Peucker on the branch's nodes with a tolerance relative to the local width.
+    std::vector<bool> kept(branch.size(), false);
+    kept.front() = kept.back() = true;
+    std::vector<std::pair<size_t, size_t>> todo{{0, branch.size() - 1}};
+    while (!todo.empty()) {
+      const auto [lo, hi] = todo.back();
+      todo.pop_back();
+      double worst = 0;
+      size_t at = 0;
+      for (size_t k = lo + 1; k < hi; ++k) {
+        const int v = branch[k];
+        const double need = std::max(tolerance * tree.radius[v], kBendMin);
+        const double excess = deviation(v, branch[lo], branch[hi]) / need;
+        if (excess > worst) worst = excess, at = k;
+      }
+      if (worst > 1) {
+        kept[at] = true;
+        todo.push_back({lo, at});
+        todo.push_back({at, hi});
+      }
+    }
+    // Bones between consecutive kept nodes, split along the branch while they leave the shape.
+    std::vector<size_t> stops;
+    for (size_t k = 0; k < branch.size(); ++k)
+      if (kept[k]) stops.push_back(k);
+    for (size_t s = 0; s + 1 < stops.size(); ++s) {
+      std::vector<std::pair<size_t, size_t>> spans{{stops[s], stops[s + 1]}};
+      // A long straight run gets evenly spaced joints (a straight arm still has an elbow).
+      {
+        std::vector<double> arc{0};
+        for (size_t k = stops[s] + 1; k <= stops[s + 1]; ++k)
+          arc.push_back(arc.back() + svg::length(tree.nodes[branch[k]] - tree.nodes[branch[k - 1]]));
+        const int pieces = std::getenv("T_ceil") ? static_cast<int>(std::ceil(arc.back() / max_bone - 1e-9)) : static_cast<int>(std::lround(arc.back() / max_bone));
+        if (pieces > 1) {
+          spans.clear();
+          size_t prev = stops[s];
+          for (int q = 1; q <= pieces; ++q) {
+            size_t at = stops[s + 1];
+            if (q < pieces) {
+              const double want = arc.back() * q / pieces;
+              at = prev;
+              for (size_t k = prev + 1; k < stops[s + 1]; ++k)
+                if (std::abs(arc[k - stops[s]] - want) < std::abs(arc[at - stops[s]] - want)) at = k;
+              if (at == prev) continue;  // no tree node between: the run is one edge
+            }
+            spans.push_back({prev, at});
+            prev = at;
+          }
+          std::reverse(spans.begin(), spans.end());
+        }
+      }
+      while (!spans.empty()) {
+        const auto [lo, hi] = spans.back();
+        spans.pop_back();
+        const int a = branch[lo], b = branch[hi];
+        if (hi > lo + 1 && part.inside_fraction(tree.nodes[a], tree.nodes[b]) < kBoneInside) {
+          size_t at = lo + 1;
+          double worst = -1;
+          for (size_t k = lo + 1; k < hi; ++k)
+            if (deviation(branch[k], a, b) > worst) worst = deviation(branch[k], a, b), at = k;
+          spans.push_back({at, hi});
+          spans.push_back({lo, at});
+          continue;
+        }
+        const int ia = keep(a), ib = keep(b);
+        out.bones.push_back({std::min(ia, ib), std::max(ia, ib)});
+      }
+    }
+  }
+  std::sort(out.bones.begin(), out.bones.end());
+  out.bones.erase(std::unique(out.bones.begin(), out.bones.end()), out.bones.end());
+  contract_short_bones(out, part, kMinBone * std::sqrt(part.area));
+  return out;
+}
+
+// Splits the longest bone at the middle of its segment until there are `target` points (a part
+// whose tree is a single bone still gets a middle point to bend at).
+void split_longest_bone(PartKeypoints& kp, size_t target) {
+  while (kp.points.size() < target && !kp.bones.empty()) {
+    size_t best = 0;
+    for (size_t b = 1; b < kp.bones.size(); ++b)
+      if (svg::length(kp.points[kp.bones[b][0]] - kp.points[kp.bones[b][1]]) >
+          svg::length(kp.points[kp.bones[best][0]] - kp.points[kp.bones[best][1]]))
+        best = b;
+    const auto bone = kp.bones[best];
+    const int m = static_cast<int>(kp.points.size());
+    kp.points.push_back(0.5 * (kp.points[bone[0]] + kp.points[bone[1]]));
+    if (!kp.names.empty()) kp.names.push_back("");
+    kp.bones[best] = {bone[0], m};
+    kp.bones.push_back({bone[1], m});
+  }
+}
+
+}  // namespace
+
+KeypointInput keypoints_from_mask(const Mask& mask, const RigOptions& o) {
+  KeypointInput kp;
+  std::vector<ShapePart> parts = split_parts(mask, o.min_region_area);
+  if (parts.empty()) parts = split_parts(mask, 0.0);
+  if (parts.empty()) return kp;
+  std::vector<MedialTree> trees;
+  for (const auto& part : parts) {
+    MedialTree t = medial_tree(part, o.skeleton_epsilon, o.min_region_area);
+    prune_spurs(t, kSpurRatio, std::max(kSpurMin, kSpurArea * std::sqrt(part.area)));
+    merge_junctions(t, kJunctionRatio);
+    trees.push_back(std::move(t));
+  }
+  const double small = std::max(kSmallPartArea, kSmallPartShare * parts[0].area);
+  // The person template on the largest part: on its tree, and on the tree with fused sibling branches
+  // joined (a dress, legs drawn together); the more person-like fit wins.
+  std::vector<PartKeypoints> placed(parts.size());
+  std::vector<bool> fixed(parts.size(), false);
+  kp.rig_template = "none";
+  if (o.rig_template != RigTemplate::None) {
+    const bool forced = o.rig_template == RigTemplate::Human;
+    HumanFit fit = fit_human_template(trees[0], parts[0], forced);
+    for (const double merge : {1.0, 2.0}) {
+      MedialTree zipped = trees[0];
+      merge_junctions(zipped, merge);
+      zip_fused_branches(zipped, parts[0], kZipRatio);
+      prune_spurs(zipped, kSpurRatio, std::max(kSpurMin, kSpurArea * std::sqrt(parts[0].area)));
+      merge_junctions(zipped, kJunctionRatio);
+      const HumanFit fz = fit_human_template(zipped, parts[0], forced);
+      if (std::getenv("ANICLIPART_DEBUG_TEMPLATE")) std::fprintf(stderr, "  zipped fit (merge %.1f): %d %.2f %s\n", merge, fz.ok, fz.score, fz.why.c_str());
+      if (fz.ok && (!fit.ok || fz.score > fit.score)) fit = fz;
+    }
+    if (fit.ok) {
+      placed[0].points = fit.keypoints;
+      placed[0].bones = human_bones();
+      placed[0].names = human_keypoint_names();
+      fixed[0] = true;
+      kp.rig_template = "human";
+      kp.notes.push_back(str_cat("person template fitted (score ", std::lround(100 * fit.score) / 100.0, ")"));
+    } else if (o.rig_template == RigTemplate::Human) {
+      kp.warnings.push_back("person template not used: " + fit.why + "; keypoints placed without a template");
+    } else {
+      kp.notes.push_back("no person layout (" + fit.why + "): keypoints placed without a template");
+    }
+  }
+  // Template-free parts; the tolerance grows until the budget holds.
+  double tolerance = std::max(o.rho, 1e-3);
+  for (int attempt = 0;; ++attempt, tolerance *= 1.5) {
+    size_t total = 0;
+    for (size_t i = 0; i < parts.size(); ++i) {
+      if (fixed[i]) {
+        total += placed[i].points.size();
+        continue;
+      }
+      placed[i] = parts[i].area < small && i > 0 ? PartKeypoints{} : free_keypoints(trees[i], parts[i], tolerance);
+      total += placed[i].points.size();
+    }
+    if (static_cast<int>(total) <= o.max_keypoints || attempt >= 8) break;
+  }
+  if (std::getenv("ANICLIPART_DEBUG_TEMPLATE"))
+    for (size_t i = 0; i < parts.size(); ++i)
+      std::fprintf(stderr, "  part %zu area %.1f K %zu tree nodes %zu\n", i, parts[i].area, placed[i].points.size(), trees[i].nodes.size());
+  // Within budget, largest parts first; parts left without keypoints are tied to a neighbour at the mesh stage.
+  const int budget = std::max(o.max_keypoints, 3);
+  size_t skipped = 0;
+  for (size_t i = 0; i < parts.size(); ++i) {
+    PartKeypoints& p = placed[i];
+    if (p.points.size() < 2) {
+      skipped += parts[i].area >= small;
+      continue;
+    }
+    if (static_cast<int>(kp.keypoints.size() + p.points.size()) > budget) {
+      ++skipped;
+      continue;
+    }
+    const int base = static_cast<int>(kp.keypoints.size());
+    for (size_t k = 0; k < p.points.size(); ++k) {
+      kp.keypoints.push_back(p.points[k]);
+      kp.names.push_back(p.names.empty() ? std::string() : p.names[k]);
+    }
+    for (const auto& b : p.bones) kp.bones.push_back({b[0] + base, b[1] + base});
+  }
+  if (skipped) kp.notes.push_back(str_cat(skipped, " part(s) got no keypoints of their own (over the budget of ", budget,
+                                          " keypoints, or without a skeleton); they move with a neighbour"));
+  if (kp.keypoints.size() < 3 && !kp.bones.empty()) {
+    PartKeypoints all{kp.keypoints, kp.bones, kp.names};
+    split_longest_bone(all, 3);
+    kp.keypoints = all.points, kp.bones = all.bones, kp.names = all.names;
+  }
+  if (kp.keypoints.empty()) {
+    const PartKeypoints a = axis_keypoints(parts[0]);
+    kp.keypoints = a.points, kp.bones = a.bones;
+    kp.names.assign(a.points.size(), "");
+  }
+  if (std::all_of(kp.names.begin(), kp.names.end(), [](const std::string& s) { return s.empty(); })) kp.names.clear();
+  return kp;
+}
+
+RigTemplate rig_template_from_name(const std::string& name) {
+  if (name == "auto") return RigTemplate::Auto;
+  if (name == "human") return RigTemplate::Human;
+  if (name == "none") return RigTemplate::None;
+  throw usage_error(str_cat("--template must be auto, human or none, got \"", name, "\""));
+}
+
+std::string rig_template_name(RigTemplate t) {
+  return t == RigTemplate::Human ? "human" : t == RigTemplate::None ? "none" : "auto";
+}
+
+KeypointInput detect_keypoints(const svg::Scene& scene, const std::vector<int>& paths, const RigOptions& o) {
+  SilhouetteOptions so;
+  so.scale = o.raster_scale;
+  return keypoints_from_mask(render_silhouette(scene, paths, so), o);
+}
+
+}  // namespace aniclipart::rig
