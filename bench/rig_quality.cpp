@@ -54,7 +54,7 @@ int examples(const std::string& dir, const rig::RigOptions& o, const std::string
       const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
       const rig::RigQuality q = rig::assess_rig(r);
       const rig::KeypointFile kf = rig::read_keypoint_svg_file(base + "_keypoint_scaled.svg");
-      std::printf("| %s | %zu / %zu | %s | %.1f | %.1f | %s | %.1f%% / %.1f%% | %.0f |\n", n.c_str(), r.keypoints.size(),
+      std::printf("| %s | %zu / %zu | %s | %.2f | %.2f | %s | %.1f%% / %.1f%% | %.0f |\n", n.c_str(), r.keypoints.size(),
                   kf.points.size(), r.rig_template.c_str(), rig::mean_nearest_distance(r.keypoints, kf.points),
                   rig::mean_nearest_distance(kf.points, r.keypoints), q.one_skeleton_per_part() ? "yes" : "no",
                   100 * q.mean_inside, 100 * q.min_inside, ms);

@@ -3,13 +3,10 @@
 // the tree that stay inside the shape.
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
 #include <limits>
 
 #include "aniclipart/core/error.h"
 #include "aniclipart/rig/human_template.h"
-#include "aniclipart/rig/overlay.h"
 #include "aniclipart/rig/medial_tree.h"
 #include "aniclipart/rig/rig.h"
 #include "aniclipart/rig/silhouette.h"
@@ -19,15 +16,12 @@ namespace aniclipart::rig {
 namespace {
 
 // Tuning of the template-free keypoints (docs/rigging.md, "Automatic keypoints").
-static const double kSpurRatio = std::getenv("T_kSpurRatio") ? std::atof(std::getenv("T_kSpurRatio")) : 0.8;         // a limb end is kept when it sticks out ≥ this × the junction radius
-static const double kSpurMin = std::getenv("T_kSpurMin") ? std::atof(std::getenv("T_kSpurMin")) : 4.0;           // … and ≥ this many canvas px
-constexpr double kJunctionRatio = 1.0;     // junctions closer than this × their radius are one
-static const double kSpurArea = std::getenv("T_kSpurArea") ? std::atof(std::getenv("T_kSpurArea")) : 0.0;
-static const double kMinBoneR = std::getenv("T_kMinBoneR") ? std::atof(std::getenv("T_kMinBoneR")) : 0.0;
-static const double kZipRatio = std::getenv("T_kZipRatio") ? std::atof(std::getenv("T_kZipRatio")) : 3.0;
-static const double kZipMerge = std::getenv("T_kZipMerge") ? std::atof(std::getenv("T_kZipMerge")) : 2.0;
-static const double kMaxBone = std::getenv("T_kMaxBone") ? std::atof(std::getenv("T_kMaxBone")) : 0.6;           // bones longer than this × √(part area) are split evenly along the tree
-static const double kMinBone = std::getenv("T_kMinBone") ? std::atof(std::getenv("T_kMinBone")) : 0.15;          // inner bones shorter than this × √(part area) are contracted
+constexpr double kSpurRatio = 0.8;      // a limb end is kept when it sticks out ≥ this × the junction radius
+constexpr double kSpurMin = 4.0;        // … and ≥ this many canvas px
+constexpr double kJunctionRatio = 1.0;  // junctions closer than this × their radius are one
+constexpr double kZipRatio = 3.0;       // sibling branches fused longer than this × the junction radius are joined
+constexpr double kMaxBone = 0.6;        // bones longer than this × √(part area) are split evenly along the tree
+constexpr double kMinBone = 0.18;       // bones shorter than this × √(part area) are contracted
 constexpr double kBendMin = 2.0;           // a bend deviates ≥ this many px from its chord
 constexpr double kBoneInside = 0.95;       // a bone less inside than this is split along the tree
 constexpr double kSmallPartShare = 0.004;  // parts below this share of the largest (or kSmallPartArea) get no keypoints
@@ -89,8 +83,7 @@ void contract_short_bones(PartKeypoints& kp, const ShapePart& part, double min_l
     bool merged = false;
     for (size_t bi : order) {
       const int a = kp.bones[bi][0], c = kp.bones[bi][1];
-      const double local = kMinBoneR * std::max(part.radius_at(kp.points[a]), part.radius_at(kp.points[c]));
-      if (len(bi) >= std::max(min_length, local)) continue;
+      if (len(bi) >= min_length) continue;
       if (degree[a] < 2 && degree[c] < 2) continue;  // an isolated bone keeps its two points
       const svg::Vec2 at = degree[a] > degree[c] ? kp.points[a] : degree[c] > degree[a] ? kp.points[c]
                                                                                          : 0.5 * (kp.points[a] + kp.points[c]);
@@ -179,7 +172,7 @@ PartKeypoints free_keypoints(const MedialTree& tree, const ShapePart& part, doub
         std::vector<double> arc{0};
         for (size_t k = stops[s] + 1; k <= stops[s + 1]; ++k)
           arc.push_back(arc.back() + svg::length(tree.nodes[branch[k]] - tree.nodes[branch[k - 1]]));
-        const int pieces = std::getenv("T_ceil") ? static_cast<int>(std::ceil(arc.back() / max_bone - 1e-9)) : static_cast<int>(std::lround(arc.back() / max_bone));
+        const int pieces = static_cast<int>(std::ceil(arc.back() / max_bone - 1e-9));
         if (pieces > 1) {
           spans.clear();
           size_t prev = stops[s];
@@ -250,7 +243,7 @@ KeypointInput keypoints_from_mask(const Mask& mask, const RigOptions& o) {
   std::vector<MedialTree> trees;
   for (const auto& part : parts) {
     MedialTree t = medial_tree(part, o.skeleton_epsilon, o.min_region_area);
-    prune_spurs(t, kSpurRatio, std::max(kSpurMin, kSpurArea * std::sqrt(part.area)));
+    prune_spurs(t, kSpurRatio, kSpurMin);
     merge_junctions(t, kJunctionRatio);
     trees.push_back(std::move(t));
   }
@@ -267,10 +260,9 @@ KeypointInput keypoints_from_mask(const Mask& mask, const RigOptions& o) {
       MedialTree zipped = trees[0];
       merge_junctions(zipped, merge);
       zip_fused_branches(zipped, parts[0], kZipRatio);
-      prune_spurs(zipped, kSpurRatio, std::max(kSpurMin, kSpurArea * std::sqrt(parts[0].area)));
+      prune_spurs(zipped, kSpurRatio, kSpurMin);
       merge_junctions(zipped, kJunctionRatio);
       const HumanFit fz = fit_human_template(zipped, parts[0], forced);
-      if (std::getenv("ANICLIPART_DEBUG_TEMPLATE")) std::fprintf(stderr, "  zipped fit (merge %.1f): %d %.2f %s\n", merge, fz.ok, fz.score, fz.why.c_str());
       if (fz.ok && (!fit.ok || fz.score > fit.score)) fit = fz;
     }
     if (fit.ok) {
@@ -300,9 +292,6 @@ KeypointInput keypoints_from_mask(const Mask& mask, const RigOptions& o) {
     }
     if (static_cast<int>(total) <= o.max_keypoints || attempt >= 8) break;
   }
-  if (std::getenv("ANICLIPART_DEBUG_TEMPLATE"))
-    for (size_t i = 0; i < parts.size(); ++i)
-      std::fprintf(stderr, "  part %zu area %.1f K %zu tree nodes %zu\n", i, parts[i].area, placed[i].points.size(), trees[i].nodes.size());
   // Within budget, largest parts first; parts left without keypoints are tied to a neighbour at the mesh stage.
   const int budget = std::max(o.max_keypoints, 3);
   size_t skipped = 0;

@@ -4,8 +4,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
 #include <limits>
 
 #include "aniclipart/core/error.h"
@@ -27,7 +25,9 @@ const std::vector<std::array<int, 2>>& human_bones() {
 
 namespace {
 
-constexpr double kHeadToChest = 0.48;  // a head's radius is at least this × the torso's widest radius
+constexpr double kShoulderDrop = 0.5;   // shoulders sit this × the chest's half-width below the neck
+constexpr double kHeadToChest = 0.48;
+constexpr double kSpreadInside = 0.75;  // a shoulder or hip stays as wide as its bones allow at this share inside  // a head's radius is at least this × the torso's widest radius
 
 enum Joint : int {
   kHead, kLShoulder, kRShoulder, kLElbow, kRElbow, kLWrist, kRWrist, kLHip, kRHip, kLKnee, kRKnee, kLAnkle, kRAnkle
@@ -166,11 +166,12 @@ std::vector<JointEnd> limb_joints(const Polyline& line, double from, double tip)
   auto E = [&](int a, int b) { return err[a * (n + 1) + b]; };
   double best2 = 1e300, best3 = 1e300;
   int k2 = n / 2, i3 = 0, j3 = 0;
-  for (int k = 1; k < n; ++k) {
+  // An elbow or knee lies in the middle half of its limb.
+  for (int k = n / 4; k <= 3 * n / 4; ++k) {
     const double e = std::max(E(0, k), E(k, n));
     if (e < best2) best2 = e, k2 = k;
   }
-  for (int i = 1; i < n; ++i)
+  for (int i = n / 5; i <= 7 * n / 10; ++i)
     for (int j = i + 1; j < n; ++j) {
       const double e = std::max({E(0, i), E(i, j), E(j, n)});
       if (e < best3) best3 = e, i3 = i, j3 = j;
@@ -215,9 +216,6 @@ HumanFit fit_human_template(const MedialTree& tree, const ShapePart& part, bool 
   }
   std::stable_sort(ends.begin(), ends.end(), [](const End& a, const End& b) { return a.protrusion > b.protrusion; });
   if (ends.size() > 7) ends.resize(7);
-  if (std::getenv("ANICLIPART_DEBUG_TEMPLATE"))
-    for (const auto& e : ends)
-      std::fprintf(stderr, "  end %d (%.1f, %.1f) protrusion %.1f\n", e.node, tree.nodes[e.node].x, tree.nodes[e.node].y, e.protrusion);
   std::vector<Reach> reach;
   for (const auto& e : ends) reach.push_back(reach_from(tree, adj, e.node));
   double x0 = 1e300, y0 = 1e300, x1 = -1e300, y1 = -1e300;
@@ -258,9 +256,6 @@ HumanFit fit_human_template(const MedialTree& tree, const ShapePart& part, bool 
             t[a] = spine - H.dist[m0];  // height of the attachment above the hips, along the spine
             if (t[a] < 0.15 * spine) valid = false;
           }
-          if (std::getenv("ANICLIPART_DEBUG_TEMPLATE"))
-            std::fprintf(stderr, "  head %d legs %d %d: valid %d spine %.1f t %.1f %.1f\n", ends[lay.head].node,
-                         ends[lay.leg[0]].node, ends[lay.leg[1]].node, valid, spine, valid ? t[0] : -1, valid ? t[1] : -1);
           if (!valid) continue;
           if (std::abs(t[0] - t[1]) > 0.45 * spine) continue;
           if (std::max(t[0], t[1]) < 0.1 * extent) continue;  // no torso between the hips and the shoulders
@@ -323,11 +318,6 @@ HumanFit fit_human_template(const MedialTree& tree, const ShapePart& part, bool 
                       0.5 * clamp1(std::log(std::max(leg_len, 1e-3) / std::max(arm_len, 1e-3))) +
                       0.5 * clamp1(std::log(std::max(leg_r, 1e-3) / std::max(arm_r, 1e-3))) -
                       (neck_len > leg_len ? 1.0 : 0.0);
-          if (std::getenv("ANICLIPART_DEBUG_TEMPLATE"))
-            std::fprintf(stderr, "  cand head %d legs %d %d arms %d %d: score %.2f g %.2f cos %.2f hr %.2f torso %.1f neck %.1f leg %.1f arm %.1f\n",
-                         ends[lay.head].node, ends[lay.leg[0]].node, ends[lay.leg[1]].node, ends[lay.arm[0]].node,
-                         ends[lay.arm[1]].node, lay.score, gravity, cos_head, std::exp(head_ratio), std::max(t[0], t[1]),
-                         neck_len, leg_len, arm_len);
           // Automatic use takes the best person-like layout; --template human the best of any.
           lay.plausible = lay.head_ratio >= std::log(1.25) && lay.head_to_chest >= kHeadToChest && lay.symmetric &&
                           (lay.upright || lay.clear_head);
@@ -345,159 +335,224 @@ HumanFit fit_human_template(const MedialTree& tree, const ShapePart& part, bool 
     return fit;
   }
   fit.score = best.score;
-  if (std::getenv("ANICLIPART_DEBUG_TEMPLATE"))
-    std::fprintf(stderr, "  best: h/c %.2f sym %d up %d clear %d gravity %.2f cos_head %.2f head_ratio %.2f score %.2f\n", best.head_to_chest, best.symmetric, best.upright, best.clear_head, best.gravity, best.cos_head,
-                 std::exp(best.head_ratio), best.score);
-
-  // Placement.
-  auto reach_of = [&](int end) -> const Reach& { return reach[end]; };
-  std::vector<svg::Vec2> kp(13);
-  const svg::Vec2 S = tree.nodes[best.shoulders], Hp = tree.nodes[best.hips];
-  const svg::Vec2 up = unit(S - Hp);
-  const svg::Vec2 side{-up.y, up.x};  // towards the figure's left when it faces the viewer
-  // Head: the widest point past the neck.
-  {
-    const Polyline line(tree, path_to(reach_of(best.head), best.shoulders));  // head end … shoulders
-    const double L = line.length();
-    double neck_s = L, neck_r = std::numeric_limits<double>::infinity();
-    for (int q = 1; q < 24; ++q) {
-      const double s = L * q / 24.0;
-      const double r = part.radius_at(line.at(s));
-      if (r < neck_r) neck_r = r, neck_s = s;
-    }
-    double head_s = 0, head_r = -1;
-    for (int q = 0; q <= 24; ++q) {
-      const double s = neck_s * q / 24.0;
-      const double r = part.radius_at(line.at(s));
-      if (r > head_r) head_r = r, head_s = s;
-    }
-    kp[kHead] = line.at(head_s);
-  }
-  // The torso's half-width sideways at the shoulders and at the hips (capped by the chest's
-  // inscribed radius, so a raised or horizontal arm does not count as torso).
-  double chest_r = 0;
-  {
-    const Polyline spine(tree, path_to(reach_of(best.head), best.hips));  // head end … hips
-    const double from = spine.length() - (reach_of(best.head).dist[best.hips] - reach_of(best.head).dist[best.shoulders]);
-    for (int q = 0; q <= 16; ++q) chest_r = std::max(chest_r, part.radius_at(spine.at(from + (spine.length() - from) * q / 16.0)));
-  }
-  auto half_width = [&](svg::Vec2 from, svg::Vec2 dir) {
-    double d = 0;
-    while (d < 2 * chest_r && part.contains(from + (d + 0.25) * dir)) d += 0.25;
-    return std::min(d, 1.2 * chest_r);
-  };
-  // Arms: shoulders on either side of the spine at the arms' height, elbow at the bend, wrist at the end.
-  struct Limb { svg::Vec2 root, base, joint, end; double side; };  // base: where the limb leaves the torso
-  auto limb = [&](int end, int attach, svg::Vec2 root) {
-    std::vector<int> nodes = path_to(reach_of(end), attach);
-    std::reverse(nodes.begin(), nodes.end());  // attachment … limb end
-    const Polyline line(tree, nodes);
-    const double L = line.length();
-    const double start = std::min(part.radius_at(line.at(0)), 0.3 * L);
-    Limb l;
-    l.root = root;
-    l.base = line.at(start);
-    const double end_r = part.radius_at(line.p.back());
-    // Candidates, best first; the first whose two bones stay ≥ 90 % inside wins (else the most inside).
-    std::vector<JointEnd> cands = limb_joints(line, start, std::max(start, L - end_r));
-    double best_in = -1;
-    for (const auto& c : cands) {
-      const double in = std::min(part.inside_fraction(l.base, c.joint), part.inside_fraction(c.joint, c.end));
-      if (in > best_in + 1e-9) best_in = in, l.joint = c.joint, l.end = c.end;
-      if (in >= 0.9) break;
-    }
-    const svg::Vec2 probe = line.at(start);
-    l.side = (probe - S).x * side.x + (probe - S).y * side.y;
-    return l;
-  };
-  Limb arm[2], leg[2];
-  for (int a = 0; a < 2; ++a) arm[a] = limb(best.arm[a], best.attach[a], S);
-  for (int l = 0; l < 2; ++l) leg[l] = limb(best.leg[l], best.hips, Hp);
-  const int left_arm = arm[0].side >= arm[1].side ? 0 : 1;
-  // Shoulders: on the torso's axis (through the chest, a quarter of the torso below the arms'
-  // junction) at the junction's height, ± 0.8 × the chest's half-width (the narrower side: an arm
-  // lying against the body widens the other).
-  const double torso_len = reach_of(best.head).dist[best.hips] - reach_of(best.head).dist[best.shoulders];
-  const svg::Vec2 chest = [&] {
-    const Polyline spine(tree, path_to(reach_of(best.head), best.hips));  // head end … hips
-    return spine.at(reach_of(best.head).dist[best.shoulders] + 0.25 * torso_len);
-  }();
-  const double chest_w = std::min(half_width(chest, side), half_width(chest, -1.0 * side));
-  const svg::Vec2 shoulder_c = chest + ((S - chest).x * up.x + (S - chest).y * up.y) * up;
-  kp[kLShoulder] = shoulder_c + (0.8 * chest_w) * side;
-  kp[kRShoulder] = shoulder_c - (0.8 * chest_w) * side;
-  const double shoulder_spread[] = {0.8, 0.6, 0.4, 0.2};
-  kp[kLElbow] = arm[left_arm].joint, kp[kRElbow] = arm[1 - left_arm].joint;
-  kp[kLWrist] = arm[left_arm].end, kp[kRWrist] = arm[1 - left_arm].end;
-  // Legs: hips on either side of the crotch junction, a little below it.
-  const double hip_r = part.radius_at(Hp);
-  const svg::Vec2 hip_c = Hp - (0.4 * hip_r) * up;
-  const int left_leg = (leg[0].joint - Hp).x * side.x + (leg[0].joint - Hp).y * side.y >=
-                               (leg[1].joint - Hp).x * side.x + (leg[1].joint - Hp).y * side.y
-                           ? 0
-                           : 1;
-  const double hip_w = std::min(half_width(hip_c, side), half_width(hip_c, -1.0 * side));
-  kp[kLHip] = hip_c + (0.5 * hip_w) * side;
-  kp[kRHip] = hip_c - (0.5 * hip_w) * side;
-  const double hip_spread[] = {0.5, 0.35, 0.2};
-  // A shoulder or hip whose bones leave the shape (an arm raised close to the head, a narrow waist)
-  // moves towards the torso's axis: the widest spread whose bones all stay ≥ 90 % inside.
-  const auto& bones = human_bones();
-  auto worst_bone_of = [&](int joint) {
-    double w = 1;
-    for (const auto& b : bones)
-      if (b[0] == joint || b[1] == joint) w = std::min(w, part.inside_fraction(kp[b[0]], kp[b[1]]));
-    return w;
-  };
-  auto spread = [&](int joint, svg::Vec2 centre, double width, double sign, const double* factors, int count,
-                    svg::Vec2 limb_base) {
-    double best_w = -1;
-    svg::Vec2 best_p = kp[joint];
-    for (int i = 0; i <= count; ++i) {
-      kp[joint] = i < count ? centre + (sign * factors[i] * width) * side : limb_base;
-      const double w = part.contains(kp[joint]) ? worst_bone_of(joint) : 0;
-      if (w >= 0.9) return;
-      if (w > best_w) best_w = w, best_p = kp[joint];
-    }
-    kp[joint] = best_p;
-  };
-  for (int pass = 0; pass < 2; ++pass) {
-    spread(kLShoulder, shoulder_c, chest_w, 1, shoulder_spread, 4, arm[left_arm].base);
-    spread(kRShoulder, shoulder_c, chest_w, -1, shoulder_spread, 4, arm[1 - left_arm].base);
-    spread(kLHip, hip_c, hip_w, 1, hip_spread, 3, leg[left_leg].base);
-    spread(kRHip, hip_c, hip_w, -1, hip_spread, 3, leg[1 - left_leg].base);
-  }
-  kp[kLKnee] = leg[left_leg].joint, kp[kRKnee] = leg[1 - left_leg].joint;
-  kp[kLAnkle] = leg[left_leg].end, kp[kRAnkle] = leg[1 - left_leg].end;
-
-  if (std::getenv("ANICLIPART_DEBUG_TEMPLATE")) {
-    for (int i = 0; i < 13; ++i) std::fprintf(stderr, "  %s (%.1f, %.1f)\n", human_keypoint_names()[i].c_str(), kp[i].x, kp[i].y);
-    std::fprintf(stderr, "  S (%.1f, %.1f) H (%.1f, %.1f) score %.2f\n", S.x, S.y, Hp.x, Hp.y, best.score);
-  }
-  // Every point distinct, every bone inside.
-  const auto& names = human_keypoint_names();
-  for (int i = 0; i < 13; ++i)
-    for (int j = 0; j < i; ++j)
-      if (svg::length(kp[i] - kp[j]) < 1.0) {
-        fit.why = str_cat("the ", names[j], " and ", names[i], " fall on the same spot");
-        return fit;
+  // Placement; the shoulders' height has three candidates, tried until every bone stays inside.
+  const HumanFit base = fit;
+  enum class ShoulderHeight { ArmRoots, BelowNeck, Junction };
+  auto place = [&](ShoulderHeight height) {
+    HumanFit fit = base;
+    auto reach_of = [&](int end) -> const Reach& { return reach[end]; };
+    std::vector<svg::Vec2> kp(13);
+    const svg::Vec2 S = tree.nodes[best.shoulders], Hp = tree.nodes[best.hips];
+    const svg::Vec2 up = unit(S - Hp);
+    const svg::Vec2 side{-up.y, up.x};  // towards the figure's left when it faces the viewer
+    // Head: the widest point past the neck.
+    svg::Vec2 neck{0, 0};
+    {
+      const Polyline line(tree, path_to(reach_of(best.head), best.shoulders));  // head end … shoulders
+      const double L = line.length();
+      double neck_s = L, neck_r = std::numeric_limits<double>::infinity();
+      for (int q = 1; q < 24; ++q) {
+        const double s = L * q / 24.0;
+        const double r = part.radius_at(line.at(s));
+        if (r < neck_r) neck_r = r, neck_s = s;
       }
-  double sum = 0, worst = 1;
-  int worst_bone = 0;
-  for (size_t b = 0; b < bones.size(); ++b) {
-    const double f = part.inside_fraction(kp[bones[b][0]], kp[bones[b][1]]);
-    sum += f;
-    if (f < worst) worst = f, worst_bone = static_cast<int>(b);
-  }
-  if (worst < 0.75 || sum / bones.size() < 0.95) {
-    const auto& wb = bones[worst_bone];
-    fit.why = str_cat("the ", names[wb[0]], "–", names[wb[1]], " bone would be only ", std::lround(100 * worst),
-                      "% inside the shape (all bones: ", std::lround(100 * sum / bones.size()), "% on average)");
+      double head_s = 0, head_r = -1;
+      for (int q = 0; q <= 24; ++q) {
+        const double s = neck_s * q / 24.0;
+        const double r = part.radius_at(line.at(s));
+        if (r > head_r) head_r = r, head_s = s;
+      }
+      kp[kHead] = line.at(head_s);
+      neck = line.at(neck_s);
+    }
+    // The torso's half-width sideways at the shoulders and at the hips (capped by the chest's
+    // inscribed radius, so a raised or horizontal arm does not count as torso).
+    double chest_r = 0;
+    {
+      const Polyline spine(tree, path_to(reach_of(best.head), best.hips));  // head end … hips
+      const double from = spine.length() - (reach_of(best.head).dist[best.hips] - reach_of(best.head).dist[best.shoulders]);
+      for (int q = 0; q <= 16; ++q) chest_r = std::max(chest_r, part.radius_at(spine.at(from + (spine.length() - from) * q / 16.0)));
+    }
+    auto half_width = [&](svg::Vec2 from, svg::Vec2 dir) {
+      double d = 0;
+      while (d < 2 * chest_r && part.contains(from + (d + 0.25) * dir)) d += 0.25;
+      return std::min(d, 1.2 * chest_r);
+    };
+    // Arms: shoulders on either side of the spine at the arms' height, elbow at the bend, wrist at the end.
+    struct Limb {
+      svg::Vec2 root, base, joint, end;  // base: where the limb leaves the torso
+      double side = 0;
+      std::vector<svg::Vec2> path;       // samples of the limb's medial path from the base to the end
+    };
+    auto limb = [&](int end, int attach, svg::Vec2 root) {
+      std::vector<int> nodes = path_to(reach_of(end), attach);
+      std::reverse(nodes.begin(), nodes.end());  // attachment … limb end
+      const Polyline line(tree, nodes);
+      const double L = line.length();
+      // The limb starts where its path leaves the torso: past the junction's inscribed circle, and for
+      // a thin limb on a wide torso past the point where the shape narrows to the limb's width.
+      const double r0 = part.radius_at(line.at(0));
+      const double limb_r = median_radius(part, line, 0.5 * L, L);
+      double start = std::min(r0, 0.3 * L);
+      if (limb_r < 0.4 * r0)  // a thin limb on a wide torso (a stick figure's arm)
+        for (int q = 1; q <= 40; ++q) {
+          const double s = 0.5 * L * q / 40;
+          if (part.radius_at(line.at(s)) < 1.5 * limb_r) {
+            start = std::max(start, s);
+            break;
+          }
+        }
+      Limb l;
+      l.root = root;
+      l.base = line.at(start);
+      for (int q = 0; q <= 48; ++q) l.path.push_back(line.at(start + (L - start) * q / 48.0));
+      const double end_r = part.radius_at(line.p.back());
+      // Candidates, best first; the first whose two bones stay ≥ 90 % inside wins (else the most inside).
+      std::vector<JointEnd> cands = limb_joints(line, start, std::max(start, L - end_r));
+      double best_in = -1;
+      for (const auto& c : cands) {
+        if (svg::length(c.end - c.joint) < 0.2 * (L - start)) continue;  // a joint on the end moves nothing
+        const double in = std::min(part.inside_fraction(l.base, c.joint), part.inside_fraction(c.joint, c.end));
+        if (in > best_in + 1e-9) best_in = in, l.joint = c.joint, l.end = c.end;
+        if (in >= 0.9) break;
+      }
+      const svg::Vec2 probe = line.at(start);
+      l.side = (probe - S).x * side.x + (probe - S).y * side.y;
+      return l;
+    };
+    Limb arm[2], leg[2];
+    for (int a = 0; a < 2; ++a) arm[a] = limb(best.arm[a], best.attach[a], S);
+    for (int l = 0; l < 2; ++l) leg[l] = limb(best.leg[l], best.hips, Hp);
+    const int left_arm = arm[0].side >= arm[1].side ? 0 : 1;
+    // Shoulders: on the torso's axis (through the chest, a quarter of the torso below the arms'
+    // junction) at the junction's height, ± 0.8 × the chest's half-width (the narrower side: an arm
+    // lying against the body widens the other).
+    const double torso_len = reach_of(best.head).dist[best.hips] - reach_of(best.head).dist[best.shoulders];
+    const svg::Vec2 chest = [&] {
+      const Polyline spine(tree, path_to(reach_of(best.head), best.hips));  // head end … hips
+      return spine.at(reach_of(best.head).dist[best.shoulders] + 0.25 * torso_len);
+    }();
+    const double chest_w = std::min(half_width(chest, side), half_width(chest, -1.0 * side));
+    // At the height where the arms leave the torso, else just below the neck (the arms join the
+    // spine lower when held against the body), else at the arms' junction.
+    auto height_of = [&](svg::Vec2 p) { return (p - chest).x * up.x + (p - chest).y * up.y; };
+    const double at_junction = height_of(S);
+    const double shoulder_h = height == ShoulderHeight::ArmRoots
+                                  ? 0.5 * (height_of(arm[0].base) + height_of(arm[1].base))
+                              : height == ShoulderHeight::BelowNeck
+                                  ? std::max(at_junction, height_of(neck) - kShoulderDrop * chest_w)
+                                  : at_junction;
+    const svg::Vec2 shoulder_c = chest + shoulder_h * up;
+    kp[kLShoulder] = shoulder_c + (0.8 * chest_w) * side;
+    kp[kRShoulder] = shoulder_c - (0.8 * chest_w) * side;
+    const double shoulder_spread[] = {0.8, 0.6, 0.4, 0.2};
+    kp[kLElbow] = arm[left_arm].joint, kp[kRElbow] = arm[1 - left_arm].joint;
+    kp[kLWrist] = arm[left_arm].end, kp[kRWrist] = arm[1 - left_arm].end;
+    // Legs: hips on either side of the crotch junction, a little below it.
+    const double hip_r = part.radius_at(Hp);
+    const svg::Vec2 hip_c = Hp - (0.4 * hip_r) * up;
+    const int left_leg = (leg[0].joint - Hp).x * side.x + (leg[0].joint - Hp).y * side.y >=
+                                 (leg[1].joint - Hp).x * side.x + (leg[1].joint - Hp).y * side.y
+                             ? 0
+                             : 1;
+    // (An arm hanging close to the hips narrows one side: the chest's width bounds it from below.)
+    const double hip_w = std::max(std::min(half_width(hip_c, side), half_width(hip_c, -1.0 * side)), 0.6 * chest_w);
+    kp[kLHip] = hip_c + (0.5 * hip_w) * side;
+    kp[kRHip] = hip_c - (0.5 * hip_w) * side;
+    const double hip_spread[] = {0.5, 0.35, 0.2};
+    kp[kLKnee] = leg[left_leg].joint, kp[kRKnee] = leg[1 - left_leg].joint;
+    kp[kLAnkle] = leg[left_leg].end, kp[kRAnkle] = leg[1 - left_leg].end;
+    // A shoulder or hip whose bones leave the shape (an arm raised close to the head, a narrow waist)
+    // moves towards the torso's axis: the widest spread whose bones all stay ≥ 90 % inside.
+    const auto& bones = human_bones();
+    auto worst_bone_of = [&](int joint) {
+      double w = 1;
+      for (const auto& b : bones)
+        if (b[0] == joint || b[1] == joint) w = std::min(w, part.inside_fraction(kp[b[0]], kp[b[1]]));
+      return w;
+    };
+    auto spread = [&](int joint, svg::Vec2 centre, double width, double sign, const double* factors, int count,
+                      svg::Vec2 limb_base, svg::Vec2 junction) {
+      double best_w = -1;
+      svg::Vec2 best_p = kp[joint];
+      for (int i = 0; i <= count + 1; ++i) {
+        const svg::Vec2 root = i == count ? limb_base : junction + 0.5 * (limb_base - junction);
+        kp[joint] = i < count ? centre + (sign * factors[i] * width) * side : root;
+        const double w = part.contains(kp[joint]) ? worst_bone_of(joint) : 0;
+        if (w >= kSpreadInside) return;
+        if (w > best_w) best_w = w, best_p = kp[joint];
+      }
+      kp[joint] = best_p;
+    };
+    // An elbow or knee whose bones leave the shape (an arm against the body: the silhouette hides the
+    // upper arm) moves along its limb to the nearest place where both bones stay ≥ 90 % inside.
+    auto bend_joint = [&](int root, int joint, int end, const Limb& l) {
+      auto worst = [&](svg::Vec2 p) {
+        return std::min(part.inside_fraction(kp[root], p), part.inside_fraction(p, kp[end]));
+      };
+      if (worst(kp[joint]) >= 0.9) return;
+      // Only the middle half of the limb: a joint at its root or its end would move nothing.
+      const size_t n = l.path.size();
+      std::vector<svg::Vec2> cands(l.path.begin() + n / 4, l.path.begin() + 3 * n / 4 + 1);
+      std::stable_sort(cands.begin(), cands.end(), [&](svg::Vec2 a, svg::Vec2 b) {
+        return svg::length(a - kp[joint]) < svg::length(b - kp[joint]);
+      });
+      double best_w = worst(kp[joint]);
+      svg::Vec2 best_p = kp[joint];
+      for (const auto& c : cands) {
+        if (svg::length(c - kp[end]) <= 1) continue;
+        const double w = worst(c);
+        if (w >= 0.9) {
+          kp[joint] = c;
+          return;
+        }
+        if (w > best_w + 1e-9) best_w = w, best_p = c;
+      }
+      kp[joint] = best_p;
+    };
+    for (int pass = 0; pass < 2; ++pass) {
+      bend_joint(kLShoulder, kLElbow, kLWrist, arm[left_arm]);
+      bend_joint(kRShoulder, kRElbow, kRWrist, arm[1 - left_arm]);
+      bend_joint(kLHip, kLKnee, kLAnkle, leg[left_leg]);
+      bend_joint(kRHip, kRKnee, kRAnkle, leg[1 - left_leg]);
+      spread(kLShoulder, shoulder_c, chest_w, 1, shoulder_spread, 4, arm[left_arm].base, S);
+      spread(kRShoulder, shoulder_c, chest_w, -1, shoulder_spread, 4, arm[1 - left_arm].base, S);
+      spread(kLHip, hip_c, hip_w, 1, hip_spread, 3, leg[left_leg].base, Hp);
+      spread(kRHip, hip_c, hip_w, -1, hip_spread, 3, leg[1 - left_leg].base, Hp);
+    }
+
+    // Every point distinct, every bone inside.
+    const auto& names = human_keypoint_names();
+    for (int i = 0; i < 13; ++i)
+      for (int j = 0; j < i; ++j)
+        if (svg::length(kp[i] - kp[j]) < 1.0) {
+          fit.why = str_cat("the ", names[j], " and ", names[i], " fall on the same spot");
+          return fit;
+        }
+    double sum = 0, worst = 1;
+    int worst_bone = 0;
+    for (size_t b = 0; b < bones.size(); ++b) {
+      const double f = part.inside_fraction(kp[bones[b][0]], kp[bones[b][1]]);
+      sum += f;
+      if (f < worst) worst = f, worst_bone = static_cast<int>(b);
+    }
+    if (worst < 0.75 || sum / bones.size() < 0.95) {
+      const auto& wb = bones[worst_bone];
+      fit.why = str_cat("the ", names[wb[0]], "–", names[wb[1]], " bone would be only ", std::lround(100 * worst),
+                        "% inside the shape (all bones: ", std::lround(100 * sum / bones.size()), "% on average)");
+      return fit;
+    }
+    fit.ok = true;
+    fit.keypoints = kp;
     return fit;
+  };
+  HumanFit placed;
+  for (const ShoulderHeight h : {ShoulderHeight::ArmRoots, ShoulderHeight::BelowNeck, ShoulderHeight::Junction}) {
+    HumanFit f = place(h);
+    if (f.ok) return f;
+    if (placed.why.empty()) placed = f;  // report the first variant's problem
   }
-  fit.ok = true;
-  fit.keypoints = kp;
-  return fit;
+  return placed;
 }
 
 }  // namespace aniclipart::rig

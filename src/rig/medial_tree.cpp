@@ -63,6 +63,27 @@ struct WorkTree {
       cur = nxt;
     }
   }
+  // Walks from `start` through `next` along the tree, at junctions on along the neighbour that turns
+  // least, until a leaf or until the walk is longer than `max_len`.
+  std::vector<int> straight_walk(int start, int next, double max_len) const {
+    std::vector<int> path{start, next};
+    double len = svg::length(nodes[next] - nodes[start]);
+    while (len <= max_len && degree(path.back()) >= 2) {
+      const int cur = path.back(), prev = path[path.size() - 2];
+      const svg::Vec2 in = nodes[cur] - nodes[prev];
+      int best = -1;
+      double best_cos = -2;
+      for (int m : adj[cur]) {
+        if (m == prev) continue;
+        const svg::Vec2 out = nodes[m] - nodes[cur];
+        const double c = (in.x * out.x + in.y * out.y) / std::max(svg::length(in) * svg::length(out), 1e-12);
+        if (c > best_cos) best_cos = c, best = m;
+      }
+      len += svg::length(nodes[best] - nodes[cur]);
+      path.push_back(best);
+    }
+    return path;
+  }
   double length(const std::vector<int>& path) const {
     double l = 0;
     for (size_t i = 1; i < path.size(); ++i) l += svg::length(nodes[path[i]] - nodes[path[i - 1]]);
@@ -394,8 +415,9 @@ void zip_fused_branches(MedialTree& tree, const ShapePart& part, double ratio) {
       const std::vector<int> around = w.adj[j];
       for (size_t x = 0; x < around.size() && !changed; ++x)
         for (size_t y = x + 1; y < around.size() && !changed; ++y) {
-          const std::vector<int> pa = w.walk(static_cast<int>(j), around[x]);
-          const std::vector<int> pb = w.walk(static_cast<int>(j), around[y]);
+          const double limit = 1e9;
+          const std::vector<int> pa = w.straight_walk(static_cast<int>(j), around[x], limit);
+          const std::vector<int> pb = w.straight_walk(static_cast<int>(j), around[y], limit);
           const double la = w.length(pa), lb = w.length(pb);
           const double reach = std::min(la, lb);
           const double need = std::max(ratio * w.radius[j], 2 * step);
@@ -409,23 +431,32 @@ void zip_fused_branches(MedialTree& tree, const ShapePart& part, double ratio) {
             fused = s;
           }
           if (fused < need) continue;
-          // Replace both prefixes [0, fused] by their midline j → … → m; m takes both remainders.
+          // Replace both prefixes [0, fused] by their midline j → … → m; m takes both remainders, and
+          // branches that left a removed junction (an arm off a dress) hang from the midline there.
+          std::vector<std::pair<int, double>> sides;  // (node, arc where it attached)
           auto cut = [&](const std::vector<int>& path) {
             // Returns the first node strictly beyond `fused` (or the path's end), unlinking and killing the
             // inner nodes before it.
-            double s = 0;
+            std::vector<double> arc{0};
             size_t k = 1;
-            for (; k + 1 < path.size(); ++k) {
-              s += svg::length(w.nodes[path[k]] - w.nodes[path[k - 1]]);
-              if (s > fused) break;
+            for (; k < path.size(); ++k) {
+              arc.push_back(arc.back() + svg::length(w.nodes[path[k]] - w.nodes[path[k - 1]]));
+              if (arc.back() > fused || k + 1 == path.size()) break;
             }
-            for (size_t q = 0; q + 1 <= k && q + 1 < path.size(); ++q) w.unlink(path[q], path[q + 1]);
+            for (size_t q = 1; q < k; ++q)
+              for (int m : std::vector<int>(w.adj[path[q]]))
+                if (m != path[q - 1] && m != path[q + 1]) {
+                  sides.push_back({m, arc[q]});
+                  w.unlink(path[q], m);
+                }
+            for (size_t q = 0; q < k; ++q) w.unlink(path[q], path[q + 1]);
             for (size_t q = 1; q < k; ++q) w.alive[path[q]] = false;
             return path[k];
           };
           const int rest_a = cut(pa), rest_b = cut(pb);
           int prev = static_cast<int>(j);
           const int pieces = std::max(1, static_cast<int>(std::ceil(fused / 2.0)));
+          std::vector<int> midline{prev};
           for (int q = 1; q <= pieces; ++q) {
             const double s = fused * q / pieces;
             const svg::Vec2 p = 0.5 * (along(w.nodes, pa, s) + along(w.nodes, pb, s));
@@ -436,9 +467,12 @@ void zip_fused_branches(MedialTree& tree, const ShapePart& part, double ratio) {
             const int id = static_cast<int>(w.nodes.size()) - 1;
             w.link(prev, id);
             prev = id;
+            midline.push_back(id);
           }
           w.link(prev, rest_a);
           w.link(prev, rest_b);
+          for (const auto& [node, at] : sides)
+            w.link(midline[std::min<size_t>(midline.size() - 1, static_cast<size_t>(std::lround(at / fused * pieces)))], node);
           changed = true;
         }
     }

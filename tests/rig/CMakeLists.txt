@@ -1,7 +1,8 @@
-set(_rig_test_sources rig_test.cpp geometry_test.cpp keypoint_files_test.cpp)
+set(_rig_test_sources rig_test.cpp geometry_test.cpp keypoint_files_test.cpp medial_tree_test.cpp)
 set(_rig_test_svg)
 if(TARGET aniclipart::svg)
-  list(APPEND _rig_test_sources official_formats_test.cpp corpus_test.cpp bitmap_test.cpp)
+  list(APPEND _rig_test_sources official_formats_test.cpp corpus_test.cpp bitmap_test.cpp figures_test.cpp
+       rig_quality_test.cpp)
   set(_rig_test_svg aniclipart::svg)
 endif()
 aniclipart_add_test(rig_tests
