@@ -22,6 +22,9 @@ constexpr double kJunctionRatio = 1.0;  // junctions closer than this × their r
 constexpr double kZipRatio = 3.0;       // sibling branches fused longer than this × the junction radius are joined
 constexpr double kMaxBone = 0.6;        // bones longer than this × √(part area) are split evenly along the tree
 constexpr double kMinBone = 0.18;       // bones shorter than this × √(part area) are contracted
+constexpr int kFigureJoin = 4;          // mask px: parts closer than about twice this form one figure for the template
+constexpr double kFigureExtra = 0.8;    // … when they add at most this share of the largest part's area
+constexpr double kMinDepth = 0.75;      // skeleton ends shallower than this (canvas px: on or past the edge) are trimmed
 constexpr double kBendMin = 2.0;           // a bend deviates ≥ this many px from its chord
 constexpr double kBoneInside = 0.95;       // a bone less inside than this is split along the tree
 constexpr double kSmallPartShare = 0.004;  // parts below this share of the largest (or kSmallPartArea) get no keypoints
@@ -243,6 +246,7 @@ KeypointInput keypoints_from_mask(const Mask& mask, const RigOptions& o) {
   std::vector<MedialTree> trees;
   for (const auto& part : parts) {
     MedialTree t = medial_tree(part, o.skeleton_epsilon, o.min_region_area);
+    trim_shallow_ends(t, kMinDepth);
     prune_spurs(t, kSpurRatio, kSpurMin);
     merge_junctions(t, kJunctionRatio);
     trees.push_back(std::move(t));
@@ -254,25 +258,66 @@ KeypointInput keypoints_from_mask(const Mask& mask, const RigOptions& o) {
   std::vector<bool> fixed(parts.size(), false);
   kp.rig_template = "none";
   if (o.rig_template != RigTemplate::None) {
+    // The figure is the largest part, or the largest group of parts less than a few pixels apart (a
+    // head drawn a hair's breadth off its body is still the figure's head): the better fit wins.
     const bool forced = o.rig_template == RigTemplate::Human;
-    HumanFit fit = fit_human_template(trees[0], parts[0], forced);
-    for (const double merge : {1.0, 2.0}) {
-      MedialTree zipped = trees[0];
-      merge_junctions(zipped, merge);
-      zip_fused_branches(zipped, parts[0], kZipRatio);
-      prune_spurs(zipped, kSpurRatio, kSpurMin);
-      merge_junctions(zipped, kJunctionRatio);
-      const HumanFit fz = fit_human_template(zipped, parts[0], forced);
-      if (fz.ok && (!fit.ok || fz.score > fit.score)) fit = fz;
+    const std::vector<ShapePart> groups = split_parts(mask, o.min_region_area, kFigureJoin);
+    HumanFit fit;
+    const ShapePart* figure = &parts[0];
+    const std::vector<const ShapePart*> candidates{&parts[0], groups.empty() ? &parts[0] : &groups[0]};
+    for (const ShapePart* candidate : candidates) {
+      // The group: only when it adds something, and not more than a big cartoon head's worth.
+      if (candidate != &parts[0] &&
+          (candidate->area <= parts[0].area * (1 + 1e-9) || candidate->area > (1 + kFigureExtra) * parts[0].area))
+        continue;
+      MedialTree tree = medial_tree(*candidate, o.skeleton_epsilon, o.min_region_area);
+      trim_shallow_ends(tree, kMinDepth);
+      prune_spurs(tree, kSpurRatio, kSpurMin);
+      merge_junctions(tree, kJunctionRatio);
+      // On its tree, and on the tree with fused sibling branches joined (a dress, legs drawn
+      // together; after a first merge of junctions up to 1 or 2 radii apart).
+      std::vector<MedialTree> variants{tree};
+      for (const double merge : {1.0, 2.0}) {
+        MedialTree zipped = tree;
+        merge_junctions(zipped, merge);
+        zip_fused_branches(zipped, *candidate, kZipRatio);
+        prune_spurs(zipped, kSpurRatio, kSpurMin);
+        merge_junctions(zipped, kJunctionRatio);
+        variants.push_back(std::move(zipped));
+      }
+      for (const auto& v : variants) {
+        HumanFit f = fit_human_template(v, *candidate, forced);
+        // With the group, only the head may lie off the largest part (a head drawn apart from its
+        // body); limbs drawn as separate pieces are no person's layout.
+        if (f.ok && candidate != &parts[0])
+          for (size_t k = 1; k < f.keypoints.size() && f.ok; ++k)
+            if (!parts[0].contains(f.keypoints[k])) {
+              f.ok = false;
+              f.why = "the parts drawn apart from the largest one are not a head";
+            }
+        if (f.ok ? (!fit.ok || f.score > fit.score) : (!fit.ok && fit.why.empty())) {
+          fit = std::move(f);
+          figure = candidate;
+        }
+      }
     }
     if (fit.ok) {
-      placed[0].points = fit.keypoints;
-      placed[0].bones = human_bones();
-      placed[0].names = human_keypoint_names();
-      fixed[0] = true;
+      bool first = true;
+      for (size_t i = 0; i < parts.size(); ++i) {
+        const size_t px = static_cast<size_t>(std::find(parts[i].mask.pixels.begin(), parts[i].mask.pixels.end(), 255) -
+                                              parts[i].mask.pixels.begin());
+        const svg::Vec2 p = parts[i].mask.to_canvas(px % parts[i].mask.width + 0.5, px / parts[i].mask.width + 0.5);
+        if (!figure->contains(p)) continue;
+        fixed[i] = true;  // the figure's parts: the template's keypoints go with the first of them
+        if (!first) continue;
+        first = false;
+        placed[i].points = fit.keypoints;
+        placed[i].bones = human_bones();
+        placed[i].names = human_keypoint_names();
+      }
       kp.rig_template = "human";
       kp.notes.push_back(str_cat("person template fitted (score ", std::lround(100 * fit.score) / 100.0, ")"));
-    } else if (o.rig_template == RigTemplate::Human) {
+    } else if (forced) {
       kp.warnings.push_back("person template not used: " + fit.why + "; keypoints placed without a template");
     } else {
       kp.notes.push_back("no person layout (" + fit.why + "): keypoints placed without a template");
@@ -298,7 +343,7 @@ KeypointInput keypoints_from_mask(const Mask& mask, const RigOptions& o) {
   for (size_t i = 0; i < parts.size(); ++i) {
     PartKeypoints& p = placed[i];
     if (p.points.size() < 2) {
-      skipped += parts[i].area >= small;
+      skipped += !fixed[i] && parts[i].area >= small;
       continue;
     }
     if (static_cast<int>(kp.keypoints.size() + p.points.size()) > budget) {

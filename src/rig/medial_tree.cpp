@@ -143,20 +143,34 @@ double ShapePart::inside_fraction(svg::Vec2 a, svg::Vec2 b) const {
   return static_cast<double>(in) / n;
 }
 
-std::vector<ShapePart> split_parts(const Mask& mask, double min_area) {
+std::vector<ShapePart> split_parts(const Mask& mask, double min_area, int join_radius) {
   std::vector<ShapePart> parts;
   if (mask.width <= 0 || mask.height <= 0) return parts;
   cv::Mat src(mask.height, mask.width, CV_8UC1, const_cast<uint8_t*>(mask.pixels.data()));
+  cv::Mat grouped;  // a fresh buffer: `src` is the caller's mask
+  if (join_radius > 0)
+    cv::dilate(src, grouped, cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(2 * join_radius + 1, 2 * join_radius + 1)));
+  else
+    grouped = src;
   cv::Mat labels, stats, centroids;
-  const int n = cv::connectedComponentsWithStats(src, labels, stats, centroids, 8, CV_32S);
+  const int n = cv::connectedComponentsWithStats(grouped, labels, stats, centroids, 8, CV_32S);
+  // Areas and boxes count the mask's own pixels of each group.
+  std::vector<int> count(n, 0), bx0(n, mask.width), by0(n, mask.height), bx1(n, -1), by1(n, -1);
+  for (int y = 0; y < mask.height; ++y)
+    for (int x = 0; x < mask.width; ++x) {
+      if (!mask.pixels[static_cast<size_t>(y) * mask.width + x]) continue;
+      const int l = labels.at<int>(y, x);
+      ++count[l];
+      bx0[l] = std::min(bx0[l], x), by0[l] = std::min(by0[l], y), bx1[l] = std::max(bx1[l], x), by1[l] = std::max(by1[l], y);
+    }
   const double px_area = 1.0 / (mask.scale * mask.scale);
   for (int l = 1; l < n; ++l) {
-    const double area = stats.at<int>(l, cv::CC_STAT_AREA) * px_area;
-    if (area < min_area) continue;
+    const double area = count[l] * px_area;
+    if (count[l] == 0 || area < min_area) continue;
     // Crop to the part's box plus a background border, so the distance field is local.
     const int border = 2;
-    const int x0 = stats.at<int>(l, cv::CC_STAT_LEFT) - border, y0 = stats.at<int>(l, cv::CC_STAT_TOP) - border;
-    const int w = stats.at<int>(l, cv::CC_STAT_WIDTH) + 2 * border, h = stats.at<int>(l, cv::CC_STAT_HEIGHT) + 2 * border;
+    const int x0 = bx0[l] - border, y0 = by0[l] - border;
+    const int w = bx1[l] - bx0[l] + 1 + 2 * border, h = by1[l] - by0[l] + 1 + 2 * border;
     ShapePart part;
     part.area = area;
     part.mask.width = w;
@@ -168,7 +182,8 @@ std::vector<ShapePart> split_parts(const Mask& mask, double min_area) {
     for (int y = 0; y < h; ++y)
       for (int x = 0; x < w; ++x) {
         const int sx = x + x0, sy = y + y0;
-        if (sx >= 0 && sy >= 0 && sx < mask.width && sy < mask.height && labels.at<int>(sy, sx) == l)
+        if (sx >= 0 && sy >= 0 && sx < mask.width && sy < mask.height && labels.at<int>(sy, sx) == l &&
+            mask.pixels[static_cast<size_t>(sy) * mask.width + sx])
           part.mask.pixels[static_cast<size_t>(y) * w + x] = 255;
       }
     cv::Mat pm(h, w, CV_8UC1, part.mask.pixels.data()), dist;
@@ -387,6 +402,23 @@ void prune_spurs(MedialTree& tree, double ratio, double min_length) {
       w.unlink(v, worst_path[k + 1]);
       w.alive[v] = false;
     }
+  }
+  tree = w.compact();
+}
+
+void trim_shallow_ends(MedialTree& tree, double min_depth) {
+  WorkTree w(tree);
+  size_t alive = tree.nodes.size();
+  bool changed = true;
+  while (changed && alive > 2) {
+    changed = false;
+    for (size_t v = 0; v < w.nodes.size() && alive > 2; ++v)
+      if (w.alive[v] && w.degree(static_cast<int>(v)) == 1 && w.radius[v] < min_depth) {
+        w.unlink(static_cast<int>(v), w.adj[v][0]);
+        w.alive[v] = false;
+        --alive;
+        changed = true;
+      }
   }
   tree = w.compact();
 }

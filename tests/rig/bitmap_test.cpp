@@ -1,5 +1,5 @@
 // rig_bitmap and bitmap rig.json: a PNG rendered from examples/clipart/dancer.svg rigged from its
-// alpha, the identity warp reproducing it, placement of non-square images, bad PNGs, the
+// alpha, the automatic rigs' properties on figures drawn as PNGs, the identity warp reproducing it, placement of non-square images, bad PNGs, the
 // self-contained rig.json round trip.
 #include <ATen/ATen.h>
 #include <gtest/gtest.h>
@@ -17,9 +17,11 @@
 #include "aniclipart/rig/keypoint_files.h"
 #include "aniclipart/rig/rig.h"
 #include "aniclipart/rig/rig_json.h"
+#include "aniclipart/rig/rig_quality.h"
 #include "aniclipart/rig/triangulate.h"
 #include "aniclipart/svg/normalize.h"
 #include "aniclipart/svg/read_svg.h"
+#include "rig/rig_scenes.h"
 #include "test_paths.h"
 
 namespace aniclipart::rig {
@@ -45,6 +47,30 @@ imageio::ImageRgba8 render_png(const svg::Scene& s, int size) {
 at::Tensor image_tensor(const imageio::ImageRgba8& img) {
   return raster::texture_from_straight_rgba8(
       at::from_blob(const_cast<uint8_t*>(img.pixels.data()), {img.height, img.width, 4}, at::kByte), at::kDouble);
+}
+
+TEST(RigBitmap, FiguresFromAlphaHaveTheVectorRigsProperties) {
+  // The same figures as PNGs (512 px): one skeleton per part, bones inside, the person template
+  // where the SVG route finds it, and keypoints within a few pixels of the SVG route's.
+  const std::vector<std::pair<const char*, svg::Scene>> figures{{"dancer", dancer()},
+                                                                {"waving person", test::figure_scene(test::waving_person_joints(), 15, 5, 4)},
+                                                                {"quadruped", test::animal_scene()},
+                                                                {"snake", test::snake_scene()},
+                                                                {"ring", test::ring_scene()}};
+  for (const auto& [name, scene] : figures) {
+    SCOPED_TRACE(name);
+    const Rig vec = rig_scene(scene, RigOptions{});
+    const Rig bmp = rig_bitmap(render_png(scene, 512), RigOptions{}, nullptr, std::string(name) + ".png");
+    const RigQuality q = assess_rig(bmp);
+    EXPECT_TRUE(q.one_skeleton_per_part()) << (q.problems.empty() ? "" : q.problems[0]);
+    if (bmp.rig_template == "none") EXPECT_EQ(q.tree_parts, q.parts);
+    EXPECT_GE(q.mean_inside, 0.95);
+    EXPECT_GE(q.min_inside, 0.75);
+    EXPECT_EQ(bmp.rig_template, vec.rig_template);
+    EXPECT_EQ(bmp.keypoint_names, vec.keypoint_names);
+    EXPECT_LT(mean_nearest_distance(bmp.keypoints, vec.keypoints), 6);
+    EXPECT_LT(mean_nearest_distance(vec.keypoints, bmp.keypoints), 6);
+  }
 }
 
 TEST(RigBitmap, DancerRigsFromAlphaWithKeypointsAsVertices) {

@@ -2,6 +2,7 @@
 #include <CLI/CLI.hpp>
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
@@ -66,6 +67,51 @@ TEST(RigCommand, AutomaticLayeredAndPose) {
             0);
   EXPECT_EQ(run_rig({data("man.svg"), "-o", tmp("p.json"), "--pose", data("man_pose.json"), "--canvas", "512"}), 0);
   EXPECT_EQ(nlohmann::json::parse(aniclipart::core::read_file(tmp("p.json")))["canvas"][0], 512);
+}
+
+TEST(RigCommand, TemplateIsRecordedNamedAndListed) {
+  // man.svg is a standing person: the person template, 13 named keypoints, the 14 official bones.
+  testing::internal::CaptureStdout();
+  const int rc = run_rig({data("man.svg"), "-o", tmp("t_auto.json"), "--overlay", tmp("t_auto.png")});
+  std::fflush(stdout);
+  const std::string listing = testing::internal::GetCapturedStdout();
+  ASSERT_EQ(rc, 0);
+  const auto j = nlohmann::json::parse(aniclipart::core::read_file(tmp("t_auto.json")));
+  ASSERT_EQ(j["template"], "human") << listing;
+  EXPECT_EQ(j["keypoint_names"].size(), 13u);
+  EXPECT_EQ(j["keypoint_names"][0], "head");
+  EXPECT_EQ(j["bones"].size(), 14u);
+  EXPECT_FALSE(j["notes"].empty());
+  // The text listing names the template, every keypoint and bone, and the skeleton's quality.
+  EXPECT_NE(listing.find("template: human"), std::string::npos) << listing;
+  EXPECT_NE(listing.find("keypoints: 13"), std::string::npos);
+  EXPECT_NE(listing.find("left_elbow"), std::string::npos);
+  EXPECT_NE(listing.find("bones: 14"), std::string::npos);
+  EXPECT_NE(listing.find("left_elbow - left_wrist"), std::string::npos) << listing;
+  EXPECT_NE(listing.find("parts: 1, 1 of them one connected skeleton"), std::string::npos) << listing;
+  EXPECT_EQ(aniclipart::imageio::read_png(tmp("t_auto.png")).width, 512);
+  // --template none: template-free, unnamed, a tree.
+  testing::internal::CaptureStdout();
+  ASSERT_EQ(run_rig({data("man.svg"), "-o", tmp("t_none.json"), "--template", "none"}), 0);
+  const std::string free_listing = testing::internal::GetCapturedStdout();
+  const auto n = nlohmann::json::parse(aniclipart::core::read_file(tmp("t_none.json")));
+  EXPECT_EQ(n["template"], "none");
+  EXPECT_FALSE(n.contains("keypoint_names"));
+  EXPECT_EQ(n["bones"].size() + 1, n["keypoints"].size());
+  EXPECT_NE(free_listing.find("template: none"), std::string::npos);
+  // Given keypoints are recorded as such.
+  ASSERT_EQ(run_rig({data("man.svg"), "-o", tmp("t_given.json"), "--keypoints", data("man_keypoint.svg")}), 0);
+  EXPECT_EQ(nlohmann::json::parse(aniclipart::core::read_file(tmp("t_given.json")))["template"], "given");
+  // The dog with --template human falls back with a warning that says why.
+  ASSERT_EQ(run_rig({data("dog.svg"), "-o", tmp("t_dog.json"), "--template", "human"}), 0);
+  const auto d = nlohmann::json::parse(aniclipart::core::read_file(tmp("t_dog.json")));
+  if (d["template"] == "none") {
+    bool warned = false;
+    for (const auto& w : d["warnings"]) warned = warned || w.get<std::string>().find("person template not used") != std::string::npos;
+    EXPECT_TRUE(warned) << d["warnings"].dump();
+  }
+  EXPECT_EQ(run_rig({data("man.svg"), "-o", tmp("t_bad.json"), "--template", "person"}), 1);
+  EXPECT_FALSE(std::filesystem::exists(tmp("t_bad.json")));
 }
 
 TEST(RigCommand, BadInputExitsWithTwo) {

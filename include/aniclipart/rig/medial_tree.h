@@ -26,9 +26,11 @@ struct ShapePart {
   double inside_fraction(svg::Vec2 a, svg::Vec2 b) const;
 };
 
-/// The 8-connected parts of `mask` with area ≥ `min_area` canvas px², by decreasing area (ties: the
-/// part whose first pixel in row-major order comes first).
-std::vector<ShapePart> split_parts(const Mask& mask, double min_area);
+/// The parts of `mask` with area ≥ `min_area` canvas px², by decreasing area (ties: the part whose
+/// first pixel in row-major order comes first). A part is an 8-connected component, or with
+/// `join_radius` > 0 the union of the components less than about 2 × join_radius mask pixels apart
+/// (a head drawn a hair's breadth off the body).
+std::vector<ShapePart> split_parts(const Mask& mask, double min_area, int join_radius = 0);
 
 /// A tree embedded in the canvas: node positions, inscribed radius, edges.
 struct MedialTree {
@@ -62,6 +64,10 @@ void prune_spurs(MedialTree& tree, double ratio, double min_length);
 /// longer than `ratio` × the junction's radius, both prefixes are replaced by their midline and the
 /// junction moves to where they part. Repeats until nothing changes. Keeps one tree.
 void zip_fused_branches(MedialTree& tree, const ShapePart& part, double ratio);
+
+/// Removes leaves shallower than `min_depth` canvas px (skeleton ends the simplified outline put on or
+/// past the shape's edge) until every leaf is at least that deep or two nodes are left.
+void trim_shallow_ends(MedialTree& tree, double min_depth);
 
 /// Contracts every path between two junctions (degree ≥ 3) shorter than `ratio` × the larger of
 /// their radii into one node, placed at the deepest node of that path. Keeps one tree.
