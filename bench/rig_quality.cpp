@@ -106,6 +106,7 @@ int corpus(const std::vector<std::string>& files, const char* label, const rig::
     try {
       const rig::Rig r = rig::rig_scene(scene, o, nullptr, {}, f);
       ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+      if (ms.back() > 1000) std::fprintf(stderr, "[%s] slow: %s took %.0f ms\n", label, f.c_str(), ms.back());
       const rig::RigQuality q = rig::assess_rig(r);
       ks.push_back(static_cast<double>(r.keypoints.size()));
       human += r.rig_template == "human";

@@ -299,6 +299,8 @@ svg::Vec2 deepest_point(const ShapePart& part, const OutlinePolygon* poly) {
 MedialTree medial_tree(const ShapePart& part, double epsilon, double min_region_area) {
   constexpr double kOpenedShare = 0.85;         // opening may remove at most 15 % of the pixels
   constexpr size_t kMaxSkeletonVertices = 400;  // the unopened outlines' vertex budget
+  constexpr size_t kMaxHoles = 12;              // holes kept per outline for the skeleton
+  constexpr double kMinHoleShare = 0.005;       // … each at least this share of the outline's area
   // The opened mask (1-px necks and spurs cut, so rings do not touch themselves), unless opening
   // removes thin parts of the shape (line art, stick figures): then the mask as it is.
   const Mask opened = open_mask(part.mask, 1);
@@ -317,7 +319,18 @@ MedialTree medial_tree(const ShapePart& part, double epsilon, double min_region_
     outlines = plain;
   std::vector<svg::Vec2> nodes;
   std::vector<std::array<int, 2>> edges;
-  for (const auto& poly : outlines) {
+  for (OutlinePolygon poly : outlines) {
+    // Holes that matter for the skeleton's shape only (the largest few, ≥ 2 % of the outline's area):
+    // dozens of small gaps between drawn pieces make CGAL's straight skeleton take minutes and would
+    // only add cycles that are cut again.
+    const double outer_area = std::abs(signed_area(poly.outer));
+    std::stable_sort(poly.holes.begin(), poly.holes.end(), [](const auto& a, const auto& b) {
+      return std::abs(signed_area(a)) > std::abs(signed_area(b));
+    });
+    if (poly.holes.size() > kMaxHoles) poly.holes.resize(kMaxHoles);
+    poly.holes.erase(std::remove_if(poly.holes.begin(), poly.holes.end(),
+                                    [&](const auto& h) { return std::abs(signed_area(h)) < kMinHoleShare * outer_area; }),
+                     poly.holes.end());
     const SkeletonGraph g = interior_skeleton(poly);
     const int base = static_cast<int>(nodes.size());
     if (g.nodes.empty()) {

@@ -61,10 +61,19 @@ SkeletonGraph interior_skeleton(const OutlinePolygon& poly) {
     Polygon ph = to_cgal(h);
     if (!ph.is_simple()) continue;
     if (ph.orientation() != CGAL::CLOCKWISE) ph.reverse_orientation();
-    // A hole must lie inside the outer ring.
+    // A hole must lie inside the outer ring, and touch neither it nor the holes kept so far (rings
+    // simplified one by one can cross; CGAL's straight skeleton may then never finish).
     bool inside = true;
     for (auto v = ph.vertices_begin(); v != ph.vertices_end() && inside; ++v)
       inside = outer.bounded_side(*v) == CGAL::ON_BOUNDED_SIDE;
+    auto touches = [&](const Polygon& other) {
+      for (auto e = ph.edges_begin(); e != ph.edges_end(); ++e)
+        for (auto f = other.edges_begin(); f != other.edges_end(); ++f)
+          if (CGAL::do_intersect(*e, *f)) return true;
+      return false;
+    };
+    if (inside) inside = !touches(outer);
+    for (size_t k = 0; k < holes.size() && inside; ++k) inside = !touches(holes[k]);
     if (inside) holes.push_back(ph);
   }
   // Try with all holes; on failure drop holes from the last one until the builder succeeds.

@@ -40,6 +40,7 @@ TEST(options_to_json, roundTrips) {
   o.deformation = "lbs";
   o.rig.keypoints = "kp.svg";
   o.rig.max_area = 45;
+  o.rig.rig_template = "none";
   o.formats = {"gif", "svg"};
   o.seed = 77;
   const std::string j = options_to_json(o);
@@ -47,6 +48,7 @@ TEST(options_to_json, roundTrips) {
   EXPECT_EQ(options_to_json(b), j);
   EXPECT_EQ(b.order, 5);
   EXPECT_EQ(b.rig.keypoints, "kp.svg");
+  EXPECT_EQ(b.rig.rig_template, "none");
   EXPECT_EQ(b.seed, 77u);
   EXPECT_THROW(options_from_json("{}", "config.json"), Error);
   EXPECT_THROW(options_from_json("{", "config.json"), Error);
@@ -78,6 +80,7 @@ TEST(validate_options, rejectsImpossibleSettings) {
   bad([](AnimateOptions& b) { b.frames = 3; });  // 3 < 2·2 loops
   bad([](AnimateOptions& b) { b.deformation = "mls"; });
   bad([](AnimateOptions& b) { b.device = "tpu"; });
+  bad([](AnimateOptions& b) { b.rig.rig_template = "person"; });
   bad([](AnimateOptions& b) { b.t_min = 900, b.t_max = 100; });
   bad([](AnimateOptions& b) { b.formats = {"avi"}; });
   bad([](AnimateOptions& b) { b.loss = LossKind::XCLIP; });  // needs --xclip

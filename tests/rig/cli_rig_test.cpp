@@ -70,9 +70,10 @@ TEST(RigCommand, AutomaticLayeredAndPose) {
 }
 
 TEST(RigCommand, TemplateIsRecordedNamedAndListed) {
-  // man.svg is a standing person: the person template, 13 named keypoints, the 14 official bones.
+  // The README's dancer is a person: the person template, 13 named keypoints, the 14 official bones.
+  const std::string dancer = std::string(ANICLIPART_SOURCE_DIR) + "/examples/clipart/dancer.svg";
   testing::internal::CaptureStdout();
-  const int rc = run_rig({data("man.svg"), "-o", tmp("t_auto.json"), "--overlay", tmp("t_auto.png")});
+  const int rc = run_rig({dancer, "-o", tmp("t_auto.json"), "--overlay", tmp("t_auto.png")});
   std::fflush(stdout);
   const std::string listing = testing::internal::GetCapturedStdout();
   ASSERT_EQ(rc, 0);
@@ -92,7 +93,7 @@ TEST(RigCommand, TemplateIsRecordedNamedAndListed) {
   EXPECT_EQ(aniclipart::imageio::read_png(tmp("t_auto.png")).width, 512);
   // --template none: template-free, unnamed, a tree.
   testing::internal::CaptureStdout();
-  ASSERT_EQ(run_rig({data("man.svg"), "-o", tmp("t_none.json"), "--template", "none"}), 0);
+  ASSERT_EQ(run_rig({dancer, "-o", tmp("t_none.json"), "--template", "none"}), 0);
   const std::string free_listing = testing::internal::GetCapturedStdout();
   const auto n = nlohmann::json::parse(aniclipart::core::read_file(tmp("t_none.json")));
   EXPECT_EQ(n["template"], "none");
