@@ -1,6 +1,7 @@
 // Unit tests of the geometric stages: skeleton, triangulation, binding, subdivision.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "aniclipart/core/error.h"
@@ -15,6 +16,21 @@ namespace {
 
 OutlinePolygon rect(double x0, double y0, double x1, double y1) {
   return {{{x0, y0}, {x1, y0}, {x1, y1}, {x0, y1}}, {}};  // positive signed area on raw numbers
+}
+
+TEST(InteriorSkeleton, HoleCrossingItsOutlineIsLeftOut) {
+  // Rings simplified one by one can cross (this pair comes from an openclipart fairy): CGAL's
+  // straight skeleton never finished on it. The hole is dropped and the outer ring's skeleton built.
+  OutlinePolygon p;
+  p.outer = {{95.25, 251.25}, {87.25, 251.25}, {82.25, 255.75}, {80.25, 246.75}, {84.75, 240.75}, {93.25, 242.25}};
+  p.holes = {{{84.25, 252.75}, {93.75, 250.25}, {91.25, 243.75}, {85.75, 242.75}, {82.75, 247.75}}};
+  if (signed_area(p.outer) < 0) std::reverse(p.outer.begin(), p.outer.end());
+  if (signed_area(p.holes[0]) > 0) std::reverse(p.holes[0].begin(), p.holes[0].end());
+  OutlinePolygon alone = p;
+  alone.holes.clear();
+  const SkeletonGraph g = interior_skeleton(p);
+  EXPECT_FALSE(g.nodes.empty());
+  EXPECT_EQ(g.nodes.size(), interior_skeleton(alone).nodes.size());
 }
 
 TEST(InteriorSkeleton, RectangleGivesItsMedialSegment) {
