@@ -15,20 +15,20 @@ namespace aniclipart::rig {
 
 namespace {
 
-// Tuning of the template-free keypoints (docs/rigging.md, "Automatic keypoints").
-constexpr double kSpurRatio = 0.8;      // a limb end is kept when it sticks out ≥ this × the junction radius
-constexpr double kSpurMin = 4.0;        // … and ≥ this many canvas px
-constexpr double kJunctionRatio = 1.0;  // junctions closer than this × their radius are one
-constexpr double kZipRatio = 3.0;       // sibling branches fused longer than this × the junction radius are joined
-constexpr double kMaxBone = 0.6;        // bones longer than this × √(part area) are split evenly along the tree
-constexpr double kMinBone = 0.18;       // bones shorter than this × √(part area) are contracted
-constexpr int kFigureJoin = 4;          // mask px: parts closer than about twice this form one figure for the template
-constexpr double kFigureExtra = 0.8;    // … when they add at most this share of the largest part's area
-constexpr double kMinDepth = 0.75;      // skeleton ends shallower than this (canvas px: on or past the edge) are trimmed
+// Tuning (docs/rigging.md, stage 2 "Keypoints"); lengths in canvas px.
+constexpr double kMinDepth = 0.75;         // skeleton ends shallower than this (on or past the edge) are trimmed
+constexpr double kSpurRatio = 0.8;         // a limb end is kept when it sticks out ≥ this × the junction radius
+constexpr double kSpurMin = 4.0;           // … and ≥ this many px
+constexpr double kJunctionRatio = 1.0;     // junctions closer than this × their radius are one
+constexpr double kZipRatio = 3.0;          // sibling branches fused longer than this × the junction radius are joined
 constexpr double kBendMin = 2.0;           // a bend deviates ≥ this many px from its chord
+constexpr double kMaxBone = 0.6;           // runs longer than this × √(part area) (at ρ 0.75) get evenly spaced joints
+constexpr double kMinBone = 0.18;          // bones shorter than this × √(part area) are contracted
 constexpr double kBoneInside = 0.95;       // a bone less inside than this is split along the tree
 constexpr double kSmallPartShare = 0.004;  // parts below this share of the largest (or kSmallPartArea) get no keypoints
-constexpr double kSmallPartArea = 12;      // canvas px²
+constexpr double kSmallPartArea = 12;      // px²
+constexpr int kFigureJoin = 4;             // mask px: parts closer than about twice this form one figure for the template
+constexpr double kFigureExtra = 0.8;       // … when they add at most this share of the largest part's area
 
 // One part's keypoints (part-local indices) and bones.
 struct PartKeypoints {
@@ -127,7 +127,6 @@ void contract_short_bones(PartKeypoints& kp, const ShapePart& part, double min_l
 PartKeypoints free_keypoints(const MedialTree& tree, const ShapePart& part, double tolerance) {
   if (tree.nodes.size() < 2) return axis_keypoints(part);
   const double max_bone = kMaxBone * std::sqrt(part.area) * tolerance / 0.75;
-  const auto adj = tree.neighbours();
   std::vector<int> index(tree.nodes.size(), -1);
   PartKeypoints out;
   auto keep = [&](int v) {
@@ -252,8 +251,7 @@ KeypointInput keypoints_from_mask(const Mask& mask, const RigOptions& o) {
     trees.push_back(std::move(t));
   }
   const double small = std::max(kSmallPartArea, kSmallPartShare * parts[0].area);
-  // The person template on the largest part: on its tree, and on the tree with fused sibling branches
-  // joined (a dress, legs drawn together); the more person-like fit wins.
+  // The person template first (its parts are then fixed), the template-free keypoints for the rest.
   std::vector<PartKeypoints> placed(parts.size());
   std::vector<bool> fixed(parts.size(), false);
   kp.rig_template = "none";

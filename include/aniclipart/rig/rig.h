@@ -90,8 +90,8 @@ struct KeypointInput {
   std::vector<std::string> warnings;      ///< a template asked for and refused, with why (become Rig::warnings)
 };
 
-/// Rigs `scene` (normalized: canvas pixels). `keypoints` null → automatic keypoints (straight
-/// skeleton + collapse, every silhouette region rigged). `layers` empty → one layer with all paths;
+/// Rigs `scene` (normalized: canvas pixels). `keypoints` null → automatic keypoints
+/// (detect_keypoints; every mesh part then holds one skeleton). `layers` empty → one layer with all paths;
 /// otherwise each layer is outlined, meshed and bound on its own (layers without keypoint indices
 /// get their keypoints detected, or, with given keypoints, those inside their outline).
 /// Throws input_error(source, …) for empty silhouettes, keypoints outside the shape, coinciding
@@ -117,9 +117,14 @@ Rig rig_bitmap(const imageio::ImageRgba8& image, const RigOptions& options, cons
 /// True for rigs made from a bitmap (rig_bitmap, or rig.json with "source": {"kind": "png"}).
 inline bool is_bitmap_rig(const Rig& rig) { return rig.source_kind == SourceKind::Png; }
 
-/// Automatic keypoints and bones of the given paths (empty = all), without meshing.
-/// Each silhouette region with a skeleton contributes its collapsed skeleton; regions without one
-/// (too small or degenerate) get three points on their long axis.
+/// Automatic keypoints and bones of the given paths (empty = all), without meshing: per silhouette
+/// part a pruned medial tree (medial_tree.h); the person template (human_template.h) on the figure
+/// when `options.rig_template` allows and it fits (13 named keypoints, the official 14 bones), else
+/// per part the template-free keypoints (limb ends, junctions, width-relative bends, evenly spaced
+/// joints on long straight runs) joined by bones along the tree, each ≥ 95 % inside the part. Parts
+/// without a skeleton get three points on their long axis; tiny parts or parts past the K budget
+/// get none (the mesh stage ties them to a neighbour). `rig_template`, `names`, `notes` and
+/// `warnings` of the result say which layout was used and why. Deterministic.
 KeypointInput detect_keypoints(const svg::Scene& scene, const std::vector<int>& paths, const RigOptions& options);
 
 struct Mask;
