@@ -5,6 +5,7 @@
 //   bench_rig_quality files F…       per file: K, template, its note (and --overlay DIR pictures)
 //   bench_rig_quality corpus [N]     openclipart people + animals (all, or N) and twemoji (N or 200):
 //                                    share of one-tree-per-part rigs with bones inside, K, time
+// RIG_QUALITY_TRACE=1 names each corpus file before rigging it (to find one that takes long).
 // Options after the mode: --template auto|human|none; examples: --overlay DIR writes <name>_ours.png
 // and <name>_official.png (rig overlays of our keypoints and of the official ones).
 #include <algorithm>
