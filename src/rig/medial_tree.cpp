@@ -563,22 +563,11 @@ void merge_junctions(MedialTree& tree, double ratio) {
 std::vector<std::vector<int>> tree_branches(const MedialTree& tree) {
   std::vector<std::vector<int>> out;
   if (tree.nodes.size() == 1) return {{0}};
-  const auto adj = tree.neighbours();
-  auto walk = [&](int start, int next) {
-    std::vector<int> path{start};
-    int prev = start, cur = next;
-    while (true) {
-      path.push_back(cur);
-      if (adj[cur].size() != 2) return path;
-      const int nxt = adj[cur][0] == prev ? adj[cur][1] : adj[cur][0];
-      prev = cur;
-      cur = nxt;
-    }
-  };
+  const WorkTree w(tree);
   for (int i = 0; i < static_cast<int>(tree.nodes.size()); ++i) {
-    if (adj[i].size() == 2) continue;
-    for (int next : adj[i]) {
-      std::vector<int> path = walk(i, next);
+    if (w.degree(i) == 2) continue;
+    for (int next : w.adj[i]) {
+      std::vector<int> path = w.walk(i, next);
       if (path.back() > i) out.push_back(std::move(path));
     }
   }
