@@ -7,6 +7,7 @@
 
 #include "aniclipart/anim/export_animation.h"
 #include "aniclipart/core/error.h"
+#include "aniclipart/rig/rig.h"
 
 namespace aniclipart::animate {
 
@@ -38,8 +39,7 @@ void validate_options(const AnimateOptions& o) {
        "--deformation must be arap, lbs or none, got '" + o.deformation + "'");
   need(o.handle_weight > 0, "--handle-weight must be positive");
   need(o.checkpoint_every >= 0 && o.preview_every >= 0, "--checkpoint-every and --preview-every must be >= 0");
-  need(o.rig.rig_template == "auto" || o.rig.rig_template == "human" || o.rig.rig_template == "none",
-       "--template must be auto, human or none, got '" + o.rig.rig_template + "'");
+  rig::rig_template_from_name(o.rig.rig_template);  // usage_error naming the accepted values
   need(o.device == "cpu" || o.device == "cuda", "--device must be cpu or cuda, got '" + o.device + "'");
   need(o.dtype == "auto" || o.dtype == "float32" || o.dtype == "float16" || o.dtype == "bfloat16",
        "--dtype must be auto, float32, float16 or bfloat16, got '" + o.dtype + "'");

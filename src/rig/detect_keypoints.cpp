@@ -235,6 +235,15 @@ void split_longest_bone(PartKeypoints& kp, size_t target) {
   }
 }
 
+// A part's medial tree with its shallow ends trimmed, spurs pruned and close junctions merged.
+MedialTree pruned_tree(const ShapePart& part, const RigOptions& o) {
+  MedialTree t = medial_tree(part, o.skeleton_epsilon, o.min_region_area);
+  trim_shallow_ends(t, kMinDepth);
+  prune_spurs(t, kSpurRatio, kSpurMin);
+  merge_junctions(t, kJunctionRatio);
+  return t;
+}
+
 }  // namespace
 
 KeypointInput keypoints_from_mask(const Mask& mask, const RigOptions& o) {
@@ -243,13 +252,7 @@ KeypointInput keypoints_from_mask(const Mask& mask, const RigOptions& o) {
   if (parts.empty()) parts = split_parts(mask, 0.0);
   if (parts.empty()) return kp;
   std::vector<MedialTree> trees;
-  for (const auto& part : parts) {
-    MedialTree t = medial_tree(part, o.skeleton_epsilon, o.min_region_area);
-    trim_shallow_ends(t, kMinDepth);
-    prune_spurs(t, kSpurRatio, kSpurMin);
-    merge_junctions(t, kJunctionRatio);
-    trees.push_back(std::move(t));
-  }
+  for (const auto& part : parts) trees.push_back(pruned_tree(part, o));
   const double small = std::max(kSmallPartArea, kSmallPartShare * parts[0].area);
   // The person template first (its parts are then fixed), the template-free keypoints for the rest.
   std::vector<PartKeypoints> placed(parts.size());
@@ -268,10 +271,7 @@ KeypointInput keypoints_from_mask(const Mask& mask, const RigOptions& o) {
       if (candidate != &parts[0] &&
           (candidate->area <= parts[0].area * (1 + 1e-9) || candidate->area > (1 + kFigureExtra) * parts[0].area))
         continue;
-      MedialTree tree = medial_tree(*candidate, o.skeleton_epsilon, o.min_region_area);
-      trim_shallow_ends(tree, kMinDepth);
-      prune_spurs(tree, kSpurRatio, kSpurMin);
-      merge_junctions(tree, kJunctionRatio);
+      const MedialTree tree = candidate == &parts[0] ? trees[0] : pruned_tree(*candidate, o);
       // On its tree, and on the tree with fused sibling branches joined (a dress, legs drawn
       // together; after a first merge of junctions up to 1 or 2 radii apart).
       std::vector<MedialTree> variants{tree};

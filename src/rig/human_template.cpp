@@ -201,19 +201,17 @@ HumanFit fit_human_template(const MedialTree& tree, const ShapePart& part, bool 
     fit.why = str_cat("the shape has ", leaves.size(), " limb ends; a person needs 5 (head, two arms, two legs)");
     return fit;
   }
-  // The 7 limb ends that stick out most.
+  // The 7 limb ends that stick out most (protrusion as prune_spurs measures it).
   struct End { int node; double protrusion; };
   std::vector<End> ends;
-  for (int leaf : leaves) {
-    int prev = leaf, cur = adj[leaf][0];
-    double len = svg::length(tree.nodes[cur] - tree.nodes[leaf]);
-    while (adj[cur].size() == 2) {
-      const int nxt = adj[cur][0] == prev ? adj[cur][1] : adj[cur][0];
-      len += svg::length(tree.nodes[nxt] - tree.nodes[cur]);
-      prev = cur, cur = nxt;
-    }
-    ends.push_back({leaf, len + tree.radius[leaf] - tree.radius[cur]});
+  for (const auto& branch : tree_branches(tree)) {
+    const int a = branch.front(), b = branch.back();
+    const int leaf = adj[a].size() == 1 ? a : b, root = leaf == a ? b : a;
+    if (adj[leaf].size() != 1) continue;
+    ends.push_back({leaf, path_length(tree, branch) + tree.radius[leaf] - tree.radius[root]});
+    if (adj[root].size() == 1) ends.push_back({root, path_length(tree, branch) + tree.radius[root] - tree.radius[leaf]});
   }
+  std::sort(ends.begin(), ends.end(), [](const End& l, const End& r) { return l.node < r.node; });
   std::stable_sort(ends.begin(), ends.end(), [](const End& a, const End& b) { return a.protrusion > b.protrusion; });
   if (ends.size() > 7) ends.resize(7);
   std::vector<Reach> reach;

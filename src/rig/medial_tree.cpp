@@ -12,25 +12,11 @@
 #include <opencv2/imgproc.hpp>
 
 #include "aniclipart/rig/straight_skeleton.h"
+#include "union_find.h"
 
 namespace aniclipart::rig {
 
 namespace {
-
-struct UnionFind {
-  std::vector<int> parent;
-  explicit UnionFind(size_t n) : parent(n) { std::iota(parent.begin(), parent.end(), 0); }
-  int find(int a) {
-    while (parent[a] != a) a = parent[a] = parent[parent[a]];
-    return a;
-  }
-  bool unite(int a, int b) {
-    a = find(a), b = find(b);
-    if (a == b) return false;
-    parent[std::max(a, b)] = std::min(a, b);
-    return true;
-  }
-};
 
 // A mutable tree: adjacency sets with dead nodes, compacted back into a MedialTree at the end.
 struct WorkTree {
@@ -215,8 +201,7 @@ namespace {
 // every node of the tree holding node 0 to the first pixel holding a node of another tree), adding
 // the path (one node every 2 mask pixels) to the tree. Stops when every tree is joined or no path
 // exists (pieces of a group separated by background).
-template <class Forest>
-void join_through_shape(const ShapePart& part, MedialTree& t, Forest& forest) {
+void join_through_shape(const ShapePart& part, MedialTree& t, UnionFind& forest) {
   const int W = part.mask.width, H = part.mask.height;
   auto pixel_of = [&](svg::Vec2 p) {
     const svg::Vec2 q = part.mask.to_mask(p);
@@ -266,8 +251,7 @@ void join_through_shape(const ShapePart& part, MedialTree& t, Forest& forest) {
       const svg::Vec2 p = part.mask.to_canvas(path[k] % W + 0.5, path[k] / W + 0.5);
       t.nodes.push_back(p);
       t.radius.push_back(part.radius_at(p));
-      forest.parent.push_back(static_cast<int>(forest.parent.size()));
-      const int id = static_cast<int>(t.nodes.size()) - 1;
+      const int id = forest.add();
       forest.unite(prev, id);
       t.edges.push_back({std::min(prev, id), std::max(prev, id)});
       prev = id;

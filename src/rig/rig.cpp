@@ -9,6 +9,7 @@
 
 #include "aniclipart/core/error.h"
 #include "aniclipart/rig/silhouette.h"
+#include "union_find.h"
 
 namespace aniclipart::rig {
 
@@ -158,30 +159,23 @@ void join_trees_per_part(const std::vector<OutlinePolygon>& outlines, const RigL
   const size_t n = layer.keypoint_indices.size();
   std::vector<int> local(rig.keypoints.size(), -1);
   for (size_t i = 0; i < n; ++i) local[layer.keypoint_indices[i]] = static_cast<int>(i);
-  std::vector<int> parent(n);
-  for (size_t i = 0; i < n; ++i) parent[i] = static_cast<int>(i);
-  auto find = [&](int a) {
-    while (parent[a] != a) a = parent[a] = parent[parent[a]];
-    return a;
-  };
+  UnionFind trees(n);
   for (const auto& b : rig.bones)
-    if (local[b[0]] >= 0 && local[b[1]] >= 0) parent[find(local[b[0]])] = find(local[b[1]]);
+    if (local[b[0]] >= 0 && local[b[1]] >= 0) trees.unite(local[b[0]], local[b[1]]);
   std::vector<int> part(n, -1);
   for (size_t i = 0; i < n; ++i) part[i] = polygon_of(outlines, rig.keypoints[layer.keypoint_indices[i]]);
   struct Link { double length; int a, b; };
   std::vector<Link> links;
   for (size_t i = 0; i < n; ++i)
     for (size_t j = i + 1; j < n; ++j)
-      if (part[i] >= 0 && part[i] == part[j] && find(static_cast<int>(i)) != find(static_cast<int>(j)))
+      if (part[i] >= 0 && part[i] == part[j] && trees.find(static_cast<int>(i)) != trees.find(static_cast<int>(j)))
         links.push_back({svg::length(rig.keypoints[layer.keypoint_indices[i]] - rig.keypoints[layer.keypoint_indices[j]]),
                          static_cast<int>(i), static_cast<int>(j)});
   std::sort(links.begin(), links.end(), [](const Link& l, const Link& r) {
     return l.length != r.length ? l.length < r.length : std::tie(l.a, l.b) < std::tie(r.a, r.b);
   });
   for (const auto& l : links) {
-    const int ra = find(l.a), rb = find(l.b);
-    if (ra == rb) continue;
-    parent[ra] = rb;
+    if (!trees.unite(l.a, l.b)) continue;
     const int ka = layer.keypoint_indices[l.a], kb = layer.keypoint_indices[l.b];
     rig.bones.push_back({std::min(ka, kb), std::max(ka, kb)});
   }
@@ -429,10 +423,11 @@ Rig rig_bitmap(const imageio::ImageRgba8& image, const RigOptions& o, const Keyp
     if (kp.keypoints.empty()) throw input_error(source, "no keypoint could be placed in the silhouette");
     rig.rig_template.clear();
     append_detected(kp, "", rig, layer);
-    layer.keypoint_indices.clear();
   }
+  if (given)
+    for (size_t i = 0; i < rig.keypoints.size(); ++i) layer.keypoint_indices.push_back(static_cast<int>(i));
   std::vector<svg::Vec2> handles;
-  for (size_t i = 0; i < rig.keypoints.size(); ++i) {
+  for (int i : layer.keypoint_indices) {
     const svg::Vec2 p = rig.keypoints[i];
     if (given) {
       const double d = distance_to_foreground(mask, p);
@@ -440,7 +435,6 @@ Rig rig_bitmap(const imageio::ImageRgba8& image, const RigOptions& o, const Keyp
         throw input_error(source, str_cat("keypoint ", i, " at (", p.x, ", ", p.y, ") lies ", d,
                                           " px outside the shape (tolerance ", o.keypoint_tolerance, " px)"));
     }
-    layer.keypoint_indices.push_back(static_cast<int>(i));
     handles.push_back(p);
   }
   mesh_layer(mask, {}, handles, given != nullptr, "", o, source, rig, layer);

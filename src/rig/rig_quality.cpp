@@ -9,26 +9,21 @@
 
 #include "aniclipart/core/error.h"
 #include "aniclipart/rig/bind_points.h"
+#include "union_find.h"
 
 namespace aniclipart::rig {
 
 namespace {
 
-int find_root(std::vector<int>& parent, int a) {
-  while (parent[a] != a) a = parent[a] = parent[parent[a]];
-  return a;
-}
-
 // Connected component of every vertex of `mesh` (triangles sharing a vertex), numbered 0..C−1.
 std::vector<int> vertex_components(const Mesh& mesh, int* count) {
-  std::vector<int> parent(mesh.vertices.size());
-  std::iota(parent.begin(), parent.end(), 0);
+  UnionFind sets(mesh.vertices.size());
   for (const auto& t : mesh.triangles)
-    for (int k = 1; k < 3; ++k) parent[find_root(parent, t[k])] = find_root(parent, t[0]);
+    for (int k = 1; k < 3; ++k) sets.unite(t[0], t[k]);
   std::map<int, int> id;
   std::vector<int> comp(mesh.vertices.size(), -1);
   for (size_t v = 0; v < mesh.vertices.size(); ++v) {
-    const int r = find_root(parent, static_cast<int>(v));
+    const int r = sets.find(static_cast<int>(v));
     const auto it = id.emplace(r, static_cast<int>(id.size())).first;
     comp[v] = it->second;
   }
@@ -86,16 +81,11 @@ RigQuality assess_rig(const Rig& rig) {
     }
     std::map<int, int> local;
     for (int k : ks) local.emplace(k, static_cast<int>(local.size()));
-    std::vector<int> parent(ks.size());
-    std::iota(parent.begin(), parent.end(), 0);
+    UnionFind sets(ks.size());
     bool cycle = false;
-    for (const auto& b : part_bones[p]) {
-      const int a = find_root(parent, local[b[0]]), c = find_root(parent, local[b[1]]);
-      if (a == c) cycle = true;
-      parent[a] = c;
-    }
+    for (const auto& b : part_bones[p]) cycle = !sets.unite(local[b[0]], local[b[1]]) || cycle;
     int roots = 0;
-    for (size_t i = 0; i < ks.size(); ++i) roots += find_root(parent, static_cast<int>(i)) == static_cast<int>(i);
+    for (size_t i = 0; i < ks.size(); ++i) roots += sets.find(static_cast<int>(i)) == static_cast<int>(i);
     q.connected_parts += roots == 1;
     q.tree_parts += roots == 1 && !cycle;
     if (roots != 1 || (cycle && !q.cycles_allowed)) {
