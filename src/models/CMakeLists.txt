@@ -29,11 +29,14 @@ set(models_sources
   unet3d/blocks.cpp
   unet3d/unet3d_config.cpp
   unet3d/unet3d.cpp
+  unet2d/unet2d_config.cpp
+  unet2d/unet2d.cpp
   vae/vae_config.cpp
   vae/vae_blocks.cpp
   vae/autoencoder_kl.cpp
   scheduler/ddim.cpp
   pipeline/text_to_video.cpp
+  pipeline/text_to_image.cpp
 )
 aniclipart_add_module(models
   SOURCES ${models_sources}

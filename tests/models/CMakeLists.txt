@@ -6,6 +6,7 @@ aniclipart_add_test(models_tests
     clip_text_model_test.cpp
     clip_model_test.cpp
     unet3d_test.cpp
+    unet2d_test.cpp
     vae_test.cpp
     ddim_test.cpp
     text_to_video_test.cpp

@@ -4,6 +4,8 @@
 
 #include <torch/nn/modules/container/modulelist.h>
 
+#include <cmath>
+
 #include "aniclipart/core/error.h"
 
 namespace aniclipart::models {
@@ -19,7 +21,9 @@ void register_list(torch::nn::Module& parent, const std::string& name, const std
 }
 
 Transformer2DModel spatial(int64_t c, const Block3DOptions& o) {
-  return Transformer2DModel(c, c / o.head_dim, o.head_dim, o.cross_attention_dim, o.groups, o.tensor_options);
+  const int64_t heads = o.num_heads > 0 ? o.num_heads : c / o.head_dim;
+  return Transformer2DModel(c, heads, c / heads, o.cross_attention_dim, o.groups, o.tensor_options,
+                            o.linear_projection);
 }
 
 TransformerTemporalModel temporal(int64_t c, const Block3DOptions& o) {
@@ -27,21 +31,27 @@ TransformerTemporalModel temporal(int64_t c, const Block3DOptions& o) {
 }
 
 // Appends one layer to a block: resnets.j (in → out channels) and temp_convs.j, and with attention
-// attentions.j and temp_attentions.j.
+// attentions.j and temp_attentions.j (without the temporal ones for the 2-D blocks).
 template <typename Block>
 void add_layer(Block& b, int64_t in_channels, int64_t out_channels, bool with_attention, double output_scale,
                const Block3DOptions& o) {
   b.resnets.emplace_back(in_channels, out_channels, o.temb_channels, o.groups, o.eps, output_scale, o.tensor_options);
-  b.temp_convs.emplace_back(out_channels, o.groups, o.tensor_options);
+  if (o.temporal) b.temp_convs.emplace_back(out_channels, o.groups, o.tensor_options);
   if (with_attention) {
     b.attentions.push_back(spatial(out_channels, o));
-    b.temp_attentions.push_back(temporal(out_channels, o));
+    if (o.temporal) b.temp_attentions.push_back(temporal(out_channels, o));
   }
 }
 
-// Registers a block's layer lists under the checkpoint's names.
+// Registers a block's layer lists under the checkpoint's names, in the checkpoint's order (3-D:
+// resnets, temp_convs, attentions, temp_attentions; 2-D: attentions, resnets).
 template <typename Block>
 void register_layers(Block& b) {
+  if (b.temp_convs.empty()) {
+    if (!b.attentions.empty()) register_list(b, "attentions", b.attentions);
+    register_list(b, "resnets", b.resnets);
+    return;
+  }
   register_list(b, "resnets", b.resnets);
   register_list(b, "temp_convs", b.temp_convs);
   if (!b.attentions.empty()) {
@@ -55,10 +65,10 @@ template <typename Block>
 at::Tensor layer_forward(Block& b, size_t j, at::Tensor x, const at::Tensor& temb, const at::Tensor& context,
                          int64_t num_frames) {
   x = b.resnets[j]->forward(x, temb);
-  x = b.temp_convs[j]->forward(x, num_frames);
+  if (j < b.temp_convs.size()) x = b.temp_convs[j]->forward(x, num_frames);
   if (j < b.attentions.size()) {
     x = b.attentions[j]->forward(x, context);
-    x = b.temp_attentions[j]->forward(x, num_frames);
+    if (j < b.temp_attentions.size()) x = b.temp_attentions[j]->forward(x, num_frames);
   }
   return x;
 }
@@ -126,6 +136,41 @@ at::Tensor UpBlock3DImpl::forward(at::Tensor x, const at::Tensor& temb, const at
     x = layer_forward(*this, j, x, temb, context, num_frames);      // [N, out, H, W]
   }
   if (upsampler) x = upsampler->forward(x, upsample_size);          // [N, out, 2H, 2W]
+  return x;
+}
+
+at::Tensor timestep_embedding(const at::Tensor& timesteps, int64_t dim, bool flip_sin_to_cos, double freq_shift) {
+  ANICLIPART_CHECK(timesteps.dim() == 1, "timesteps must have shape [B], got ", timesteps.sizes());
+  const int64_t half = dim / 2;
+  const auto f32 = at::TensorOptions().dtype(at::kFloat).device(timesteps.device());
+  at::Tensor exponent = at::arange(0, half, f32) * (-std::log(10000.0));              // [half]
+  exponent = exponent / (static_cast<double>(half) - freq_shift);                     // [half]
+  at::Tensor freqs = at::exp(exponent);                                               // [half]
+  at::Tensor args = timesteps.to(at::kFloat).unsqueeze(1) * freqs.unsqueeze(0);       // [B, half]
+  at::Tensor emb = flip_sin_to_cos ? at::cat({at::cos(args), at::sin(args)}, -1)
+                                   : at::cat({at::sin(args), at::cos(args)}, -1);     // [B, 2·half]
+  if (dim % 2 == 1) emb = at::constant_pad_nd(emb, {0, 1}, 0);                        // [B, dim]
+  return emb;
+}
+
+at::Tensor unet_body(std::vector<DownBlock3D>& down, MidBlock3D& mid, std::vector<UpBlock3D>& up, at::Tensor x,
+                     const at::Tensor& temb, const at::Tensor& context, int64_t num_frames) {
+  const int64_t nb = static_cast<int64_t>(down.size());
+  // Upsampling needs explicit sizes when h or w is not a multiple of 2^(number of upsamplers).
+  const int64_t factor = int64_t{1} << (nb - 1);
+  const bool explicit_sizes = x.size(2) % factor != 0 || x.size(3) % factor != 0;
+  std::vector<at::Tensor> skips{x};
+  for (auto& block : down) x = block->forward(x, temb, context, num_frames, skips);  // [N, Ci, h_i, w_i]
+  x = mid->forward(x, temb, context, num_frames);                                   // [N, Cn, h_n, w_n]
+  for (int64_t i = 0; i < nb; ++i) {
+    c10::optional<std::vector<int64_t>> size;
+    const size_t n_res = up[i]->resnets.size();
+    if (explicit_sizes && i != nb - 1 && skips.size() > n_res) {
+      const at::Tensor& next = skips[skips.size() - n_res - 1];
+      size = std::vector<int64_t>{next.size(2), next.size(3)};
+    }
+    x = up[i]->forward(x, temb, context, num_frames, skips, size);                   // [N, C, h', w']
+  }
   return x;
 }
 

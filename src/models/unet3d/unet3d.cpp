@@ -4,26 +4,10 @@
 
 #include <torch/nn/modules/container/modulelist.h>
 
-#include <cmath>
-
 #include "aniclipart/core/error.h"
 #include "aniclipart/models/io/weights.h"
 
 namespace aniclipart::models {
-
-at::Tensor timestep_embedding(const at::Tensor& timesteps, int64_t dim, bool flip_sin_to_cos, double freq_shift) {
-  ANICLIPART_CHECK(timesteps.dim() == 1, "timesteps must have shape [B], got ", timesteps.sizes());
-  const int64_t half = dim / 2;
-  const auto f32 = at::TensorOptions().dtype(at::kFloat).device(timesteps.device());
-  at::Tensor exponent = at::arange(0, half, f32) * (-std::log(10000.0));              // [half]
-  exponent = exponent / (static_cast<double>(half) - freq_shift);                     // [half]
-  at::Tensor freqs = at::exp(exponent);                                               // [half]
-  at::Tensor args = timesteps.to(at::kFloat).unsqueeze(1) * freqs.unsqueeze(0);       // [B, half]
-  at::Tensor emb = flip_sin_to_cos ? at::cat({at::cos(args), at::sin(args)}, -1)
-                                   : at::cat({at::sin(args), at::cos(args)}, -1);     // [B, 2·half]
-  if (dim % 2 == 1) emb = at::constant_pad_nd(emb, {0, 1}, 0);                        // [B, dim]
-  return emb;
-}
 
 UNet3DConditionModelImpl::UNet3DConditionModelImpl(const UNet3DConfig& cfg, const at::TensorOptions& options)
     : config(cfg) {
@@ -90,11 +74,6 @@ at::Tensor UNet3DConditionModelImpl::forward(const at::Tensor& sample, const at:
   ANICLIPART_CHECK(timestep.dim() == 0 || (timestep.dim() == 1 && (timestep.size(0) == b || timestep.size(0) == 1)),
                    "timestep must be 0-d, [1] or [", b, "], got ", timestep.sizes());
   const auto dtype = conv_in->weight.scalar_type();
-  const int64_t nb = static_cast<int64_t>(down_blocks.size());
-
-  // Upsampling needs explicit sizes when h or w is not a multiple of 2^(number of upsamplers).
-  const int64_t factor = int64_t{1} << (nb - 1);
-  const bool explicit_sizes = h % factor != 0 || w % factor != 0;
 
   at::Tensor t = timestep.to(sample.device()).reshape({-1}).expand({b});                       // [B]
   at::Tensor t_emb = timestep_embedding(t, config.block_out_channels[0], config.flip_sin_to_cos,
@@ -106,19 +85,7 @@ at::Tensor UNet3DConditionModelImpl::forward(const at::Tensor& sample, const at:
   at::Tensor x = sample.permute({0, 2, 1, 3, 4}).reshape({b * f, config.in_channels, h, w});    // [B·F, 4, h, w]
   x = conv_in->forward(x);                                                                      // [B·F, C0, h, w]
   x = transformer_in->forward(x, f);                                                            // [B·F, C0, h, w]
-
-  std::vector<at::Tensor> skips{x};
-  for (auto& block : down_blocks) x = block->forward(x, emb, ctx, f, skips);                    // [B·F, Ci, h_i, w_i]
-  x = mid_block->forward(x, emb, ctx, f);                                                       // [B·F, Cn, h_n, w_n]
-  for (int64_t i = 0; i < nb; ++i) {
-    c10::optional<std::vector<int64_t>> size;
-    const size_t n_res = up_blocks[i]->resnets.size();
-    if (explicit_sizes && i != nb - 1 && skips.size() > n_res) {
-      const at::Tensor& next = skips[skips.size() - n_res - 1];
-      size = std::vector<int64_t>{next.size(2), next.size(3)};
-    }
-    x = up_blocks[i]->forward(x, emb, ctx, f, skips, size);                                    // [B·F, C, h', w']
-  }
+  x = unet_body(down_blocks, mid_block, up_blocks, x, emb, ctx, f);                             // [B·F, C0, h, w]
   x = conv_out->forward(at::silu(conv_norm_out->forward(x)));                                   // [B·F, out, h, w]
   return x.view({b, f, config.out_channels, h, w}).permute({0, 2, 1, 3, 4}).contiguous();       // [B, out, F, h, w]
 }

@@ -1,6 +1,9 @@
-// The UNet3D's down, mid and up blocks (diffusers CrossAttnDownBlock3D / DownBlock3D,
+// The UNets' down, mid and up blocks (diffusers CrossAttnDownBlock3D / DownBlock3D,
 // UNetMidBlock3DCrossAttn, CrossAttnUpBlock3D / UpBlock3D; t2v-networks.md §2.3). Each layer j is
 // resnets.j → temp_convs.j [→ attentions.j → temp_attentions.j]. Frames are batch-major: N = B·F.
+// With Block3DOptions::temporal false the same blocks are the image UNet's (CrossAttnDownBlock2D /
+// DownBlock2D, UNetMidBlock2DCrossAttn, CrossAttnUpBlock2D / UpBlock2D): resnets.j [→ attentions.j],
+// no temporal layers, and the 2-D registration order (attentions before resnets).
 #pragma once
 
 #include <vector>
@@ -10,13 +13,17 @@
 
 namespace aniclipart::models {
 
-/// Settings every 3-D block shares.
+/// Settings every block shares.
 struct Block3DOptions {
   int64_t temb_channels = 1280;      ///< time-embedding width
   int64_t groups = 32;               ///< norm_num_groups
   double eps = 1e-5;                 ///< resnet GroupNorm eps (norm_eps)
-  int64_t head_dim = 64;             ///< channels per attention head (diffusers' attention_head_dim)
+  int64_t head_dim = 64;             ///< channels per attention head (UNet3D's attention_head_dim)
+  int64_t num_heads = 0;             ///< > 0: this many heads of C / num_heads channels instead (UNet2D's
+                                     ///< attention_head_dim, which diffusers uses as the head count)
   int64_t cross_attention_dim = 1024;
+  bool temporal = true;              ///< false: no temp_convs / temp_attentions (the UNet2D blocks)
+  bool linear_projection = true;     ///< transformer proj_in/proj_out Linear; false: 1×1 Conv (SD 1.5)
   at::TensorOptions tensor_options;  ///< dtype/device of the parameters
 };
 
@@ -65,5 +72,18 @@ struct UpBlock3DImpl : torch::nn::Module {
   Upsample2D upsampler{nullptr};
 };
 TORCH_MODULE(UpBlock3D);
+
+/// Sinusoidal timestep embedding, computed in float32 as diffusers' get_timestep_embedding.
+/// @param timesteps [B] any numeric dtype
+/// @param dim       embedding width (block_out_channels[0])
+/// @return          [B, dim] float32 on the timesteps' device: [cos, sin] when flip_sin_to_cos, else [sin, cos]
+at::Tensor timestep_embedding(const at::Tensor& timesteps, int64_t dim, bool flip_sin_to_cos, double freq_shift);
+
+/// The UNet body shared by both UNets: x through every down block (collecting skips, starting with x
+/// itself), the mid block, and every up block (consuming them), with explicit upsampling sizes when the
+/// latent size is not a multiple of 2^(blocks − 1).
+/// @param x [N, C0, h, w] (after conv_in; N = B·F); temb [N, temb]; context [N, S, D] → [N, C0, h, w]
+at::Tensor unet_body(std::vector<DownBlock3D>& down, MidBlock3D& mid, std::vector<UpBlock3D>& up, at::Tensor x,
+                     const at::Tensor& temb, const at::Tensor& context, int64_t num_frames);
 
 }  // namespace aniclipart::models

@@ -11,12 +11,6 @@
 
 namespace aniclipart::models {
 
-/// Sinusoidal timestep embedding, computed in float32 as diffusers' get_timestep_embedding.
-/// @param timesteps [B] any numeric dtype
-/// @param dim       embedding width (block_out_channels[0])
-/// @return          [B, dim] float32 on the timesteps' device: [cos, sin] when flip_sin_to_cos, else [sin, cos]
-at::Tensor timestep_embedding(const at::Tensor& timesteps, int64_t dim, bool flip_sin_to_cos, double freq_shift);
-
 struct UNet3DConditionModelImpl : torch::nn::Module {
   /// Builds the module tree of `config` with parameters created uninitialised with `options`
   /// (dtype/device; the `meta` device gives a shape-only model). Load weights afterwards.

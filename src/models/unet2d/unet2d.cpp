@@ -1,0 +1,97 @@
+#include "aniclipart/models/unet2d/unet2d.h"
+
+#include <ATen/ATen.h>
+
+#include <torch/nn/modules/container/modulelist.h>
+
+#include "aniclipart/core/error.h"
+#include "aniclipart/models/io/weights.h"
+
+namespace aniclipart::models {
+
+UNet2DConditionModelImpl::UNet2DConditionModelImpl(const UNet2DConfig& cfg, const at::TensorOptions& options)
+    : config(cfg) {
+  const auto& ch = config.block_out_channels;
+  const int64_t nb = static_cast<int64_t>(ch.size());
+  const int64_t temb = config.time_embed_dim();
+  Block3DOptions o;
+  o.temb_channels = temb;
+  o.groups = config.norm_num_groups;
+  o.eps = config.norm_eps;
+  o.cross_attention_dim = config.cross_attention_dim;
+  o.temporal = false;
+  o.linear_projection = config.use_linear_projection;
+  o.tensor_options = options;
+
+  conv_in = register_module("conv_in", conv2d(config.in_channels, ch[0], 3, 1, 1, options));
+  time_linear_1 = Linear(ch[0], temb, true, options);
+  time_linear_2 = Linear(temb, temb, true, options);
+  // time_proj has no weights; time_embedding = [linear_1, act, linear_2].
+  register_module("time_embedding", indexed_children({{"linear_1", time_linear_1.ptr()},
+                                                      {"linear_2", time_linear_2.ptr()}}));
+
+  torch::nn::ModuleList down_list, up_list;
+  int64_t out = ch[0];
+  for (int64_t i = 0; i < nb; ++i) {
+    const int64_t in = out;
+    out = ch[i];
+    o.num_heads = config.num_heads[i];
+    down_blocks.emplace_back(in, out, config.layers_per_block, config.down_block_types[i] == "CrossAttnDownBlock2D",
+                             i != nb - 1, config.downsample_padding, o);
+    down_list->push_back(down_blocks.back().ptr());
+  }
+  register_module("down_blocks", down_list);
+
+  // Up blocks mirror the down blocks: channels and head counts reversed.
+  out = ch[nb - 1];
+  for (int64_t i = 0; i < nb; ++i) {
+    const int64_t prev = out;
+    out = ch[nb - 1 - i];
+    const int64_t in = ch[std::max<int64_t>(nb - 2 - i, 0)];
+    o.num_heads = config.num_heads[nb - 1 - i];
+    up_blocks.emplace_back(in, prev, out, config.layers_per_block + 1, config.up_block_types[i] == "CrossAttnUpBlock2D",
+                           i != nb - 1, o);
+    up_list->push_back(up_blocks.back().ptr());
+  }
+  register_module("up_blocks", up_list);
+
+  o.num_heads = config.num_heads[nb - 1];
+  mid_block = register_module("mid_block", MidBlock3D(ch[nb - 1], config.mid_block_scale_factor, o));
+  conv_norm_out = register_module("conv_norm_out", GroupNorm(config.norm_num_groups, ch[0], config.norm_eps, options));
+  conv_out = register_module("conv_out", conv2d(ch[0], config.out_channels, 3, 1, 1, options));
+}
+
+at::Tensor UNet2DConditionModelImpl::forward(const at::Tensor& sample, const at::Tensor& timestep,
+                                             const at::Tensor& encoder_hidden_states) {
+  ANICLIPART_CHECK(sample.dim() == 4 && sample.size(1) == config.in_channels, "sample must have shape [B, ",
+                   config.in_channels, ", h, w], got ", sample.sizes());
+  const int64_t b = sample.size(0);
+  ANICLIPART_CHECK(encoder_hidden_states.dim() == 3 && encoder_hidden_states.size(0) == b &&
+                       encoder_hidden_states.size(2) == config.cross_attention_dim,
+                   "encoder_hidden_states must have shape [", b, ", S, ", config.cross_attention_dim, "], got ",
+                   encoder_hidden_states.sizes());
+  ANICLIPART_CHECK(timestep.dim() == 0 || (timestep.dim() == 1 && (timestep.size(0) == b || timestep.size(0) == 1)),
+                   "timestep must be 0-d, [1] or [", b, "], got ", timestep.sizes());
+  const auto dtype = conv_in->weight.scalar_type();
+
+  const at::Tensor t = timestep.to(sample.device()).reshape({-1}).expand({b});                 // [B]
+  const at::Tensor t_emb = timestep_embedding(t, config.block_out_channels[0], config.flip_sin_to_cos,
+                                              config.freq_shift).to(dtype);                     // [B, C0]
+  const at::Tensor emb = time_linear_2->forward(at::silu(time_linear_1->forward(t_emb)));       // [B, temb]
+
+  at::Tensor x = config.center_input_sample ? sample * 2.0 - 1.0 : sample;                      // [B, 4, h, w]
+  x = conv_in->forward(x);                                                                      // [B, C0, h, w]
+  x = unet_body(down_blocks, mid_block, up_blocks, x, emb, encoder_hidden_states, 1);          // [B, C0, h, w]
+  return conv_out->forward(at::silu(conv_norm_out->forward(x)));                                // [B, out, h, w]
+}
+
+UNet2DConditionModel load_unet2d(const std::string& dir, const ModelOptions& options, const std::string& variant) {
+  const UNet2DConfig config = UNet2DConfig::from_file(dir + "/config.json");
+  UNet2DConditionModel model(config, options.tensor_options());
+  const WeightIndex weights = WeightIndex::open(find_weights_file(dir, "diffusion_pytorch_model", variant));
+  load_weights(*model, weights);
+  model->eval();
+  return model;
+}
+
+}  // namespace aniclipart::models
