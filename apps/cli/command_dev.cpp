@@ -26,6 +26,7 @@
 #include "aniclipart/models/scheduler/ddim.h"
 #include "aniclipart/models/text/clip_text_model.h"
 #include "aniclipart/models/text/clip_tokenizer.h"
+#include "aniclipart/models/unet2d/unet2d.h"
 #include "aniclipart/models/unet3d/unet3d.h"
 #include "aniclipart/models/vae/autoencoder_kl.h"
 #include "commands.h"
@@ -142,16 +143,33 @@ const at::Tensor& need_dims(const DevContext& ctx, const Tensors& in, const std:
   return t;
 }
 
+// The UNet class comes from unet/config.json's _class_name: UNet3DConditionModel (text-to-video, 5-D
+// samples) or UNet2DConditionModel (Stable Diffusion 1.x, 4-D samples).
+bool is_unet2d(const std::string& config_path) {
+  return models::config_class_name(config_path) == "UNet2DConditionModel";
+}
+
 NamedTensors unet_forward(const DevContext& ctx, const Tensors& in) {
-  const at::Tensor& x = need_dims(ctx, in, "sample", 5, "f32 [B, 4, F, h, w]");
+  const std::string dir = models::component_dir(ctx.model, "unet");
+  const bool image = is_unet2d(dir + "/config.json");
+  const at::Tensor& x = image ? need_dims(ctx, in, "sample", 4, "f32 [B, 4, h, w] (UNet2DConditionModel)")
+                              : need_dims(ctx, in, "sample", 5, "f32 [B, 4, F, h, w] (UNet3DConditionModel)");
   const at::Tensor& t = need(ctx, in, "timestep", "i64 0-d or [B]");
   const at::Tensor& ctx_states = need_dims(ctx, in, "encoder_hidden_states", 3, "f32 [B, 77, D]");
-  models::UNet3DConditionModel m = models::load_unet3d(models::component_dir(ctx.model, "unet"), ctx.options, ctx.variant);
   at::NoGradGuard g;
+  if (image) {
+    models::UNet2DConditionModel m = models::load_unet2d(dir, ctx.options, ctx.variant);
+    return {{"sample", m->forward(to_compute(ctx, x), t.to(ctx.options.device), to_compute(ctx, ctx_states))}};
+  }
+  models::UNet3DConditionModel m = models::load_unet3d(dir, ctx.options, ctx.variant);
   return {{"sample", m->forward(to_compute(ctx, x), t.to(ctx.options.device), to_compute(ctx, ctx_states))}};
 }
 
 KeyShapes unet_keys(const std::string& config) {
+  if (is_unet2d(config)) {
+    models::UNet2DConditionModel m(models::UNet2DConfig::from_file(config), meta_options().tensor_options());
+    return models::module_key_shapes(*m);
+  }
   models::UNet3DConditionModel m(models::UNet3DConfig::from_file(config), meta_options().tensor_options());
   return models::module_key_shapes(*m);
 }
@@ -216,7 +234,8 @@ const std::vector<DevComponent>& dev_components() {
       {"xclip", "XCLIPModel: pixel_values f32 [B,T,3,S,S], input_ids i64 [K,L], attention_mask -> video_embeds, "
                 "text_embeds [B,K,P], logits_per_video",
        xclip_forward, xclip_keys},
-      {"unet", "UNet3DConditionModel: sample f32 [B,4,F,h,w], timestep i64 0-d or [B], encoder_hidden_states [B,77,D] -> sample",
+      {"unet", "UNet3DConditionModel: sample f32 [B,4,F,h,w], or UNet2DConditionModel (by unet/config.json's _class_name): "
+               "sample f32 [B,4,h,w]; timestep i64 0-d or [B], encoder_hidden_states [B,77,D] -> sample",
        unet_forward, unet_keys},
       {"vae", "AutoencoderKL (keys only; forward: vae_encode / vae_decode)", nullptr, vae_keys},
       {"vae_encode", "AutoencoderKL encoder: image f32 [B,3,H,W] in [-1,1] -> latent_mean, latent_logvar",

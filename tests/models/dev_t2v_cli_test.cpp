@@ -35,9 +35,10 @@ std::string manifest_key_shapes(const std::string& tsv) {
 }
 
 // Runs `dev forward` and returns the written file.
-SafetensorsFile forward(const std::string& component, const std::string& inputs, const std::string& extra = "") {
+SafetensorsFile forward(const std::string& component, const std::string& inputs, const std::string& extra = "",
+                        const std::string& model = "tiny-t2v") {
   const std::string out = out_dir() + "/" + component + ".safetensors";
-  const CliRun r = run("dev forward --model " + fx("tiny-t2v") + " --component " + component + " --inputs " +
+  const CliRun r = run("dev forward --model " + fx(model) + " --component " + component + " --inputs " +
                        fx("parity/" + inputs) + " -o " + out + " " + extra);
   EXPECT_EQ(r.code, 0) << r.out;
   return SafetensorsFile::open(out);
@@ -64,6 +65,34 @@ TEST(dev_forward, unet_matches_fixtures) {
   const SafetensorsFile b = forward("unet", "unet_b.safetensors");
   EXPECT_LT(aniclipart::test::rel_l2(b.tensor("sample"), SafetensorsFile::open(fx("parity/unet_b.safetensors")).tensor("expected")),
             1e-5);
+}
+
+TEST(dev_keys, sd15_unet_and_text_encoder_equal_real_manifests) {
+  // The UNet class is picked from the config's _class_name (UNet2DConditionModel here).
+  const std::string base = "manifests/real_configs/stable-diffusion-v1-5/";
+  const CliRun unet = run("dev keys --component unet --config " + fx(base + "unet/config.json"));
+  ASSERT_EQ(unet.code, 0) << unet.out;
+  EXPECT_EQ(unet.out, manifest_key_shapes("sd15_unet.tsv"));
+  const CliRun te = run("dev keys --component text_encoder --config " + fx(base + "text_encoder/config.json"));
+  ASSERT_EQ(te.code, 0) << te.out;
+  EXPECT_EQ(te.out, manifest_key_shapes("sd15_text_encoder.tsv"));
+}
+
+TEST(dev_forward, sd_unet_matches_fixtures_in_fp32_and_from_fp16_weights) {
+  const SafetensorsFile want_a = SafetensorsFile::open(fx("parity/sd_unet_a.safetensors"));
+  const SafetensorsFile a = forward("unet", "sd_unet_a.safetensors", "", "tiny-sd");
+  EXPECT_LT(aniclipart::test::rel_l2(a.tensor("sample"), want_a.tensor("expected")), 1e-5);
+  const SafetensorsFile a16 = forward("unet", "sd_unet_a.safetensors", "--variant fp16", "tiny-sd");
+  EXPECT_LT(aniclipart::test::rel_l2(a16.tensor("sample"), want_a.tensor("expected_fp16_weights")), 1e-5);
+  const SafetensorsFile b = forward("unet", "sd_unet_b.safetensors", "", "tiny-sd");
+  EXPECT_LT(aniclipart::test::rel_l2(b.tensor("sample"),
+                                     SafetensorsFile::open(fx("parity/sd_unet_b.safetensors")).tensor("expected")),
+            1e-5);
+  // A video sample given to the image UNet is refused naming the expected shape.
+  const CliRun bad = run("dev forward --model " + fx("tiny-sd") + " --component unet --inputs " +
+                         fx("parity/unet_a.safetensors") + " -o " + out_dir() + "/bad.safetensors");
+  EXPECT_EQ(bad.code, 2) << bad.out;
+  EXPECT_NE(bad.out.find("[B, 4, h, w]"), std::string::npos) << bad.out;
 }
 
 TEST(dev_forward, vae_encode_decode_match_fixtures) {
