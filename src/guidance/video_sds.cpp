@@ -1,55 +1,17 @@
 #include "aniclipart/guidance/video_sds.h"
 
 #include <ATen/ATen.h>
-#include <torch/cuda.h>
 
-#include <chrono>
 #include <cmath>
 #include <utility>
 
 #include "aniclipart/core/error.h"
+#include "guidance/sds_internal.h"
 
 namespace aniclipart::guidance {
 
-namespace {
-
-void synchronize(const at::Device& d) {
-  if (d.is_cuda()) torch::cuda::synchronize(d.has_index() ? d.index() : -1);
-}
-
-// ε ~ N(0, I) of `sizes`, drawn in float32 from `gen` (on the generator's device), returned on `device`.
-at::Tensor draw_normal(at::IntArrayRef sizes, const at::Generator& gen, const at::Device& device) {
-  const at::Device gd = gen.device();
-  ANICLIPART_CHECK(gd.is_cpu() || gd.type() == device.type(), "the generator lives on ", gd.str(),
-                   " but the model on ", device.str(), "; pass a CPU generator or one of the model's device");
-  return at::randn(sizes, gen, at::TensorOptions().dtype(at::kFloat).device(gd)).to(device);
-}
-
-// Milliseconds since `t0` after synchronising `d` (only when timing is on).
-class PhaseTimer {
- public:
-  PhaseTimer(bool on, const at::Device& d) : on_(on), device_(d) { restart(); }
-  void restart() {
-    if (!on_) return;
-    synchronize(device_);
-    t0_ = std::chrono::steady_clock::now();
-  }
-  double lap() {
-    if (!on_) return 0;
-    synchronize(device_);
-    const auto t1 = std::chrono::steady_clock::now();
-    const double ms = std::chrono::duration<double, std::milli>(t1 - t0_).count();
-    t0_ = t1;
-    return ms;
-  }
-
- private:
-  bool on_;
-  at::Device device_;
-  std::chrono::steady_clock::time_point t0_;
-};
-
-}  // namespace
+using detail::draw_normal;
+using detail::PhaseTimer;
 
 VideoSDS::VideoSDS(models::TextToVideoPipeline pipeline, const std::string& prompt, const SDSOptions& options,
                    const std::string& negative_prompt, bool free_text_encoder)
@@ -139,9 +101,7 @@ SDSStep VideoSDS::step(const at::Tensor& frames, at::Generator gen, SDSTrace* tr
   if (trace) trace->encode_ms = timer.lap();
 
   // 3. t ~ U{t_min … t_max}; ε ~ N(0, I) (or one frame of noise repeated); z_t = add_noise(z, ε, t).
-  const int64_t t = at::randint(options_.t_min, options_.t_max + 1, {1}, gen,
-                                at::TensorOptions().dtype(at::kLong).device(gen.device()))
-                        .item<int64_t>();
+  const int64_t t = detail::draw_timestep(options_.t_min, options_.t_max, gen);
   const at::Tensor noise = options_.same_noise_for_frames
                                ? draw_normal({1, c, 1, lh, lw}, gen, device).repeat({1, 1, n, 1, 1})
                                : draw_normal({1, c, n, lh, lw}, gen, device);  // [1, 4, N, h, w] float32
@@ -175,11 +135,10 @@ SDSStep VideoSDS::step(const at::Tensor& frames, at::Generator gen, SDSTrace* tr
                 str_cat("video SDS: the latent gradient is not finite at t = ", t, " (model dtype ", unet_dtype,
                         "): the VAE encoder or the UNet overflowed; try bfloat16 or float32 weights"));
 
-  // 6. loss = 0.5·Σ(z − sg(z − g))², written as Σ(z − sg(z))·g + 0.5·Σg²: the same value and gradient,
-  //    but ∂loss/∂z = g and loss = 0.5‖g‖² hold exactly in floating point.
+  // 6. loss = 0.5·Σ(z − sg(z − g))², written so that ∂loss/∂z = g exactly (detail::sds_loss).
   SDSStep out;
   out.t = t;
-  out.loss = ((latents - latents.detach()) * g).sum() + 0.5 * g.square().sum();  // 0-d float32
+  out.loss = detail::sds_loss(latents, g);  // 0-d float32
   out.grad_norm = g.to(at::kDouble).norm().item<double>();
   if (trace) {
     if (latents.requires_grad()) latents.retain_grad();
