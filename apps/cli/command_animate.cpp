@@ -52,6 +52,12 @@ void run_animate(AnimateArgs& a, CLI::App* cmd) {
   animate::AnimateOptions& o = a.o;
   animate::parse_trajectory_spec(a.trajectory, o);
   o.loss = animate::parse_loss(a.loss);
+  // Image SDS has its own defaults for what the user did not set (docs/guidance.md).
+  if (o.loss == animate::LossKind::ImageSDS) {
+    if (cmd->get_option("--guidance")->count() == 0) o.guidance_scale = animate::kImageSDSGuidance;
+    if (cmd->get_option("--t-range")->count() == 0)
+      a.t_range = std::to_string(animate::kImageSDSTMin) + "," + std::to_string(animate::kImageSDSTMax);
+  }
   o.formats = split_list(a.formats);
   const std::vector<std::string> tr = split_list(a.t_range);
   if (tr.size() != 2) throw usage_error("--t-range must be MIN,MAX, got '" + a.t_range + "'");
@@ -85,6 +91,10 @@ void add_animate_command(CLI::App& app) {
                   "(default: $ANICLIPART_MODEL, then ali-vilab/text-to-video-ms-1.7b)");
   cmd->add_option("--variant", o.variant, "weight-file variant to load (e.g. fp16)");
   cmd->add_option("--xclip", o.xclip_model, "X-CLIP model folder (for --loss xclip)");
+  cmd->add_option("--image-model", o.image_model,
+                  "Stable Diffusion 1.x model for --loss image-sds: a diffusers folder or a Hugging Face id in the "
+                  "local cache (default: $ANICLIPART_IMAGE_MODEL, then stable-diffusion-v1-5/stable-diffusion-v1-5, "
+                  "runwayml/stable-diffusion-v1-5)");
   cmd->add_option("-o,--output", a->output, "run folder (config.json, rig.json, checkpoint, anim.json, outputs)");
   cmd->add_option("--resume", a->resume, "continue the run in this folder (its config.json; no other argument needed)");
   cmd->add_option("--stop-after", a->stop_after, "stop cleanly once this many steps are done (resumable)");
@@ -117,9 +127,13 @@ void add_animate_command(CLI::App& app) {
   cmd->add_option("--lr-delay-mult", o.lr_delay_mult, "warm-up start factor (0.1)");
   cmd->add_option("--lr-delay-steps", o.lr_delay_steps, "warm-up steps (100)");
   cmd->add_flag("--const-lr", o.const_lr, "no learning-rate schedule");
-  cmd->add_option("--loss", a->loss, "guidance: video-sds | xclip");
-  cmd->add_option("--guidance", o.guidance_scale, "classifier-free guidance scale (50)");
-  cmd->add_option("--t-range", a->t_range, "SDS timestep range MIN,MAX inclusive (50,948)");
+  cmd->add_option("--loss", a->loss, "guidance: video-sds | image-sds (Stable Diffusion 1.5 per frame) | xclip");
+  cmd->add_option("--guidance", o.guidance_scale, "classifier-free guidance scale (50; 100 with image-sds)");
+  cmd->add_option("--t-range", a->t_range, "SDS timestep range MIN,MAX inclusive (50,948; 20,980 with image-sds)");
+  cmd->add_option("--image-sds-size", o.image_sds_size, "image-sds: frames resized to this square size, px (512)");
+  cmd->add_option("--image-sds-frames", o.image_sds_frames,
+                  "image-sds: 'poses' = the unique poses only (default), 'all' = every frame")
+      ->check(CLI::IsMember({"poses", "all"}));
   cmd->add_flag("--no-augment", a->no_augment, "no shared frame augmentation");
   cmd->add_flag("--same-noise-for-frames", o.same_noise_for_frames, "one noise frame for all frames");
   cmd->add_flag("--no-skeleton", a->no_skeleton, "no skeleton-fidelity loss");

@@ -45,6 +45,10 @@ void validate_options(const AnimateOptions& o) {
        "--dtype must be auto, float32, float16 or bfloat16, got '" + o.dtype + "'");
   for (const auto& f : o.formats) anim::parse_export_format(f);  // usage_error listing the names
   need(o.loss != LossKind::XCLIP || !o.xclip_model.empty(), "--loss xclip needs --xclip DIR (an X-CLIP model folder)");
+  need(o.image_sds_size >= 64 && o.image_sds_size <= 1024 && o.image_sds_size % 8 == 0,
+       str_cat("--image-sds-size must be a multiple of 8 in [64, 1024], got ", o.image_sds_size));
+  need(o.image_sds_frames == "poses" || o.image_sds_frames == "all",
+       "--image-sds-frames must be poses or all, got '" + o.image_sds_frames + "'");
   need(o.rig.canvas >= 16 && o.rig.canvas <= 4096, "--canvas must be in [16, 4096]");
 }
 
@@ -82,12 +86,20 @@ void parse_trajectory_spec(const std::string& spec, AnimateOptions& o) {
   throw usage_error("--trajectory must be bezier:N (N = the curve order, e.g. bezier:3) or per-frame, got '" + spec + "'");
 }
 
-std::string loss_name(LossKind k) { return k == LossKind::XCLIP ? "xclip" : "video-sds"; }
+std::string loss_name(LossKind k) {
+  switch (k) {
+    case LossKind::XCLIP: return "xclip";
+    case LossKind::ImageSDS: return "image-sds";
+    case LossKind::VideoSDS: break;
+  }
+  return "video-sds";
+}
 
 LossKind parse_loss(const std::string& name) {
   if (name == "video-sds" || name == "sds") return LossKind::VideoSDS;
   if (name == "xclip") return LossKind::XCLIP;
-  throw usage_error("--loss must be video-sds or xclip, got '" + name + "'");
+  if (name == "image-sds") return LossKind::ImageSDS;
+  throw usage_error("--loss must be video-sds, image-sds or xclip, got '" + name + "'");
 }
 
 std::string options_to_json(const AnimateOptions& o) {
@@ -100,6 +112,7 @@ std::string options_to_json(const AnimateOptions& o) {
   j["model"] = o.model;
   j["variant"] = o.variant;
   j["xclip_model"] = o.xclip_model;
+  j["image_model"] = o.image_model;
   j["rig"] = {{"rig", o.rig.rig},         {"keypoints", o.rig.keypoints}, {"pose", o.rig.pose},
               {"skeleton", o.rig.skeleton}, {"layers", o.rig.layers},     {"rho", o.rig.rho},
               {"min_angle", o.rig.min_angle}, {"max_area", o.rig.max_area}, {"canvas", o.rig.canvas},
@@ -122,6 +135,8 @@ std::string options_to_json(const AnimateOptions& o) {
   j["t_max"] = o.t_max;
   j["augment"] = o.augment;
   j["same_noise_for_frames"] = o.same_noise_for_frames;
+  j["image_sds_size"] = o.image_sds_size;
+  j["image_sds_frames"] = o.image_sds_frames;
   j["skeleton"] = o.skeleton;
   j["skeleton_weight"] = o.skeleton_weight;
   j["mlp"] = o.mlp;
@@ -157,6 +172,7 @@ AnimateOptions options_from_json(const std::string& text, const std::string& fil
     get("model", o.model);
     get("variant", o.variant);
     get("xclip_model", o.xclip_model);
+    get("image_model", o.image_model);
     if (j.contains("rig")) {
       const auto& r = j.at("rig");
       auto rget = [&](const char* key, auto& field) {
@@ -191,6 +207,8 @@ AnimateOptions options_from_json(const std::string& text, const std::string& fil
     get("t_max", o.t_max);
     get("augment", o.augment);
     get("same_noise_for_frames", o.same_noise_for_frames);
+    get("image_sds_size", o.image_sds_size);
+    get("image_sds_frames", o.image_sds_frames);
     get("skeleton", o.skeleton);
     get("skeleton_weight", o.skeleton_weight);
     get("mlp", o.mlp);

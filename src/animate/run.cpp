@@ -16,10 +16,14 @@
 #include "aniclipart/core/error.h"
 #include "aniclipart/core/progress.h"
 #include "aniclipart/guidance/augment.h"
+#include "aniclipart/guidance/image_sds.h"
 #include "aniclipart/guidance/video_sds.h"
 #include "aniclipart/guidance/xclip_loss.h"
 #include "aniclipart/models/io/model_resolve.h"
+#include "aniclipart/models/pipeline/text_to_image.h"
+#include "aniclipart/models/unet2d/unet2d_config.h"
 #include "aniclipart/models/pipeline/text_to_video.h"
+#include "aniclipart/motion/loop_schedule.h"
 #include "aniclipart/rig/rig.h"
 #include "aniclipart/rig/rig_input.h"
 #include "aniclipart/rig/rig_json.h"
@@ -28,9 +32,6 @@ namespace fs = std::filesystem;
 
 namespace aniclipart::animate {
 namespace {
-
-constexpr const char* kDefaultRepo = "ali-vilab/text-to-video-ms-1.7b";
-constexpr const char* kLegacyRepo = "damo-vilab/text-to-video-ms-1.7b";
 
 // ---- Ctrl-C: the first SIGINT/SIGTERM sets a flag the loop checks after each step; a second one
 // falls through to the previous handler (temporary-file cleanup, then the default action).
@@ -65,19 +66,22 @@ bool exists_file(const fs::path& p) {
   return fs::is_regular_file(p, ec);
 }
 
-std::string obtain_text() {
-  return str_cat(
-      "How to get the weights: the animate command needs a ModelScope text-to-video pipeline in the diffusers "
-      "layout (model_index.json, tokenizer/, text_encoder/, unet/, vae/, scheduler/), e.g. the Hugging Face "
-      "repository ", kDefaultRepo, " (formerly ", kLegacyRepo, "; licence CC-BY-NC-4.0: non-commercial use only). "
-      "Download it with `huggingface-cli download ", kDefaultRepo, "` (it lands in the standard Hugging Face cache) "
-      "or into a folder of your choice, then pass --model DIR or --model ", kDefaultRepo,
-      ", or set ANICLIPART_MODEL. Nothing is downloaded by aniclipart itself.");
-}
 
-// The T2V pipeline's files, each entry with its alternatives.
-const std::vector<std::pair<std::string, std::vector<std::string>>>& t2v_files() {
-  static const std::vector<std::pair<std::string, std::vector<std::string>>> files{
+// What a guidance model folder must be, where to look for it, and how to get it.
+struct ModelKind {
+  std::string what;                  // "text-to-video model"
+  std::string option;                // "--model"
+  std::string env;                   // "ANICLIPART_MODEL"
+  std::vector<std::string> repos;    // Hugging Face ids tried in the cache, in order
+  std::string obtain;                // how to get the weights, licence
+  std::vector<std::pair<std::string, std::vector<std::string>>> files;  // each with its alternatives
+  std::string unet_class;            // unet/config.json's _class_name
+};
+
+// The pipeline files both diffusers layouts share (model_index.json, tokenizer, text encoder, UNet, VAE,
+// scheduler), each entry with its alternatives (plain, fp16 variant, sharded).
+std::vector<std::pair<std::string, std::vector<std::string>>> pipeline_files() {
+  return {
       {"model_index.json", {"model_index.json"}},
       {"scheduler/scheduler_config.json", {"scheduler/scheduler_config.json"}},
       {"tokenizer/vocab.json", {"tokenizer/vocab.json"}},
@@ -94,31 +98,60 @@ const std::vector<std::pair<std::string, std::vector<std::string>>>& t2v_files()
       {"vae/diffusion_pytorch_model.safetensors",
        {"vae/diffusion_pytorch_model.safetensors", "vae/diffusion_pytorch_model.fp16.safetensors"}},
   };
-  return files;
 }
 
-}  // namespace
+const ModelKind& t2v_kind() {
+  static const ModelKind k{
+      "text-to-video model", "--model", "ANICLIPART_MODEL",
+      {"ali-vilab/text-to-video-ms-1.7b", "damo-vilab/text-to-video-ms-1.7b"},
+      "How to get the weights: the animate command needs a ModelScope text-to-video pipeline in the diffusers "
+      "layout (model_index.json, tokenizer/, text_encoder/, unet/, vae/, scheduler/), e.g. the Hugging Face "
+      "repository ali-vilab/text-to-video-ms-1.7b (formerly damo-vilab/text-to-video-ms-1.7b; licence CC-BY-NC-4.0: "
+      "non-commercial use only). Download it with `huggingface-cli download ali-vilab/text-to-video-ms-1.7b` (it lands "
+      "in the standard Hugging Face cache) or into a folder of your choice, then pass --model DIR or --model "
+      "ali-vilab/text-to-video-ms-1.7b, or set ANICLIPART_MODEL. Nothing is downloaded by aniclipart itself.",
+      pipeline_files(), "UNet3DConditionModel"};
+  return k;
+}
 
-std::string require_t2v_model(const std::string& spec) {
+const ModelKind& image_kind() {
+  static const ModelKind k{
+      "Stable Diffusion 1.x model", "--image-model", "ANICLIPART_IMAGE_MODEL",
+      {"stable-diffusion-v1-5/stable-diffusion-v1-5", "runwayml/stable-diffusion-v1-5"},
+      "How to get the weights: --loss image-sds needs a Stable Diffusion 1.x pipeline in the diffusers layout "
+      "(model_index.json, tokenizer/, text_encoder/, unet/, vae/, scheduler/), e.g. the Hugging Face repository "
+      "stable-diffusion-v1-5/stable-diffusion-v1-5 (formerly runwayml/stable-diffusion-v1-5; licence CreativeML "
+      "OpenRAIL-M: read its use restrictions before you accept it). Download it with `huggingface-cli download "
+      "stable-diffusion-v1-5/stable-diffusion-v1-5 --exclude '*.ckpt' '*.bin'` (or only the fp16 variant with "
+      "--include '*fp16.safetensors' '*.json' '*.txt'), then pass --image-model DIR or the id, or set "
+      "ANICLIPART_IMAGE_MODEL. Nothing is downloaded by aniclipart itself.",
+      pipeline_files(), "UNet2DConditionModel"};
+  return k;
+}
+
+// Finds the model of `kind` for `spec` (a folder or Hugging Face id; empty: $ENV, then kind.repos in the
+// cache) and checks that every file is there. One error names what is missing, where it looked and how
+// to get the weights.
+std::string require_model(const std::string& spec, const ModelKind& kind) {
   std::vector<std::string> looked;
   std::vector<std::string> candidates;
-  const char* env = std::getenv("ANICLIPART_MODEL");
+  const char* env = std::getenv(kind.env.c_str());
   if (!spec.empty()) {
     candidates.push_back(spec);
   } else if (env && *env) {
-    candidates.push_back("");  // resolve_model reads $ANICLIPART_MODEL
+    candidates.push_back(env);
   } else {
-    looked.push_back("--model (not given)");
-    looked.push_back("$ANICLIPART_MODEL (not set)");
-    candidates = {kDefaultRepo, kLegacyRepo};
+    looked.push_back(kind.option + " (not given)");
+    looked.push_back("$" + kind.env + " (not set)");
+    candidates = kind.repos;
   }
   std::string found, how, first_error;
   for (const auto& c : candidates) {
     std::error_code dir_ec;
-    if (!c.empty() && fs::is_directory(c, dir_ec)) {  // a folder: list what it lacks below
+    if (fs::is_directory(c, dir_ec)) {  // a folder: list what it lacks below
       looked.push_back(c);
       found = c;
-      how = "directory";
+      how = spec.empty() ? "$" + kind.env : "directory";
       break;
     }
     try {
@@ -130,9 +163,8 @@ std::string require_t2v_model(const std::string& spec) {
     } catch (const Error& e) {
       const std::string what = e.what();
       if (first_error.empty() && what.find("model not found") == std::string::npos) first_error = what;
-      // resolve_model lists where it looked in its message; keep our own list as well.
-      const std::string what_looked = c.empty() ? std::string("$ANICLIPART_MODEL = ") + (env ? env : "") : c;
-      looked.push_back(what_looked + " (as a directory, then as a Hugging Face repo id in the cache)");
+      looked.push_back((spec.empty() && env && *env ? "$" + kind.env + " = " : std::string()) + c +
+                       " (as a directory, then as a Hugging Face repo id in the cache)");
     }
   }
   auto where = [&] {
@@ -147,11 +179,11 @@ std::string require_t2v_model(const std::string& spec) {
     return s;
   };
   if (found.empty())
-    throw input_error(spec.empty() ? (env && *env ? std::string(env) : std::string("--model")) : spec,
-                      str_cat("no text-to-video model found", first_error.empty() ? "" : " (" + first_error + ")", ".\n",
-                              where(), "\n", obtain_text()));
+    throw input_error(spec.empty() ? (env && *env ? std::string(env) : kind.option) : spec,
+                      str_cat("no ", kind.what, " found", first_error.empty() ? "" : " (" + first_error + ")", ".\n",
+                              where(), "\n", kind.obtain));
   std::vector<std::string> missing;
-  for (const auto& [name, alternatives] : t2v_files()) {
+  for (const auto& [name, alternatives] : kind.files) {
     bool ok = false;
     for (const auto& a : alternatives) ok = ok || exists_file(fs::path(found) / a);
     if (!ok) missing.push_back(name);
@@ -159,11 +191,22 @@ std::string require_t2v_model(const std::string& spec) {
   if (!missing.empty()) {
     std::string list;
     for (const auto& m : missing) list += "\n  " + m;
-    throw input_error(found, str_cat("incomplete text-to-video model (", how, "): missing ", missing.size(),
-                                     " file(s):", list, "\n", where(), "\n", obtain_text()));
+    throw input_error(found, str_cat("incomplete ", kind.what, " (", how, "): missing ", missing.size(), " file(s):",
+                                     list, "\n", where(), "\n", kind.obtain));
   }
+  const std::string unet_config = (fs::path(found) / "unet" / "config.json").string();
+  const std::string unet_class = models::config_class_name(unet_config);
+  if (!unet_class.empty() && unet_class != kind.unet_class)
+    throw input_error(unet_config, str_cat("this folder's UNet is a ", unet_class, ", but ", kind.option, " needs a ",
+                                           kind.what, " (", kind.unet_class, ")\n", kind.obtain));
   return found;
 }
+
+}  // namespace
+
+std::string require_t2v_model(const std::string& spec) { return require_model(spec, t2v_kind()); }
+
+std::string require_image_model(const std::string& spec) { return require_model(spec, image_kind()); }
 
 std::string output_name(const std::string& f) {
   switch (anim::parse_export_format(f)) {
@@ -215,6 +258,37 @@ GuidanceFn default_guidance(const AnimateOptions& o) {
       }
       GuidanceTerms t;
       t.loss = loss->loss(x);
+      return t;
+    };
+  }
+  if (o.loss == LossKind::ImageSDS) {
+    models::TextToImagePipeline pipe =
+        models::TextToImagePipeline::load(require_image_model(o.image_model), mo, o.variant);
+    guidance::ImageSDSOptions io;
+    io.guidance_scale = o.guidance_scale;
+    io.t_min = o.t_min;
+    io.t_max = o.t_max;
+    io.image_size = o.image_sds_size;
+    io.augment = o.augment;
+    auto sds = std::make_shared<guidance::ImageSDS>(std::move(pipe), o.prompt, io, o.negative_prompt, true);
+    // "poses": the first frame of each unique pose. The loop schedule repeats every pose over several
+    // frames; for a per-image loss the copies are the same image, so they would only add noise draws
+    // (and cost) while their gradients reach the same pose. "all": every frame, as the video loss sees them.
+    at::Tensor pick;
+    if (o.image_sds_frames == "poses") {
+      const motion::LoopSchedule sched = motion::loop_schedule(o.frames, o.loop_count);
+      std::vector<int64_t> first(static_cast<size_t>(sched.num_poses), -1);
+      for (int64_t f = 0; f < sched.num_frames; ++f)
+        if (first[sched.frame_pose[f]] < 0) first[sched.frame_pose[f]] = f;
+      pick = at::tensor(first, at::kLong);
+    }
+    return [sds, pick](const at::Tensor& frames, at::Generator gen) {
+      const at::Tensor x = pick.defined() ? frames.index_select(0, pick.to(frames.device())) : frames;
+      const guidance::SDSStep s = sds->step(x, gen);
+      GuidanceTerms t;
+      t.loss = s.loss;
+      t.t = s.t;
+      t.grad_norm = s.grad_norm;
       return t;
     };
   }
@@ -362,6 +436,7 @@ RunResult start_run(const AnimateOptions& options, const std::string& out_dir, c
                               " or choose another output folder"));
   // Check the model before the (slow) rigging so a missing model fails fast.
   if (!control.guidance_factory && options.loss == LossKind::VideoSDS) require_t2v_model(options.model);
+  if (!control.guidance_factory && options.loss == LossKind::ImageSDS) require_image_model(options.image_model);
   std::error_code ec;
   fs::create_directories(dir, ec);
   if (ec) throw input_error(out_dir, "cannot create the output folder: " + ec.message());
@@ -374,7 +449,7 @@ RunResult start_run(const AnimateOptions& options, const std::string& out_dir, c
     std::error_code e;
     if (!path.empty() && path != "auto" && fs::exists(path, e)) path = fs::absolute(path, e).lexically_normal().string();
   };
-  for (std::string* p : {&stored.input, &stored.model, &stored.xclip_model, &stored.rig.rig, &stored.rig.keypoints,
+  for (std::string* p : {&stored.input, &stored.model, &stored.xclip_model, &stored.image_model, &stored.rig.rig, &stored.rig.keypoints,
                          &stored.rig.pose, &stored.rig.skeleton, &stored.rig.layers})
     absolute(*p);
   core::write_file_atomic(join(dir, "config.json"), options_to_json(stored));

@@ -43,6 +43,10 @@ TEST(options_to_json, roundTrips) {
   o.rig.rig_template = "none";
   o.formats = {"gif", "svg"};
   o.seed = 77;
+  o.loss = LossKind::ImageSDS;
+  o.image_model = "sd15";
+  o.image_sds_size = 256;
+  o.image_sds_frames = "all";
   const std::string j = options_to_json(o);
   const AnimateOptions b = options_from_json(j, "config.json");
   EXPECT_EQ(options_to_json(b), j);
@@ -50,6 +54,10 @@ TEST(options_to_json, roundTrips) {
   EXPECT_EQ(b.rig.keypoints, "kp.svg");
   EXPECT_EQ(b.rig.rig_template, "none");
   EXPECT_EQ(b.seed, 77u);
+  EXPECT_EQ(b.loss, LossKind::ImageSDS);
+  EXPECT_EQ(b.image_model, "sd15");
+  EXPECT_EQ(b.image_sds_size, 256);
+  EXPECT_EQ(b.image_sds_frames, "all");
   EXPECT_THROW(options_from_json("{}", "config.json"), Error);
   EXPECT_THROW(options_from_json("{", "config.json"), Error);
 }
@@ -64,6 +72,8 @@ TEST(parse_trajectory_spec, bezierOrdersAndPerFrame) {
   EXPECT_THROW(parse_trajectory_spec("bezier:0", o), Error);
   EXPECT_THROW(parse_trajectory_spec("spline", o), Error);
   EXPECT_EQ(parse_loss("xclip"), LossKind::XCLIP);
+  EXPECT_EQ(parse_loss("image-sds"), LossKind::ImageSDS);
+  EXPECT_EQ(loss_name(LossKind::ImageSDS), "image-sds");
   EXPECT_THROW(parse_loss("clip"), Error);
 }
 
@@ -84,4 +94,7 @@ TEST(validate_options, rejectsImpossibleSettings) {
   bad([](AnimateOptions& b) { b.t_min = 900, b.t_max = 100; });
   bad([](AnimateOptions& b) { b.formats = {"avi"}; });
   bad([](AnimateOptions& b) { b.loss = LossKind::XCLIP; });  // needs --xclip
+  bad([](AnimateOptions& b) { b.image_sds_size = 100; });    // not a multiple of 8
+  bad([](AnimateOptions& b) { b.image_sds_size = 32; });
+  bad([](AnimateOptions& b) { b.image_sds_frames = "some"; });
 }

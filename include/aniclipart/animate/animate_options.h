@@ -16,7 +16,16 @@ enum class TrajectoryMode {
 };
 
 /// The guidance loss.
-enum class LossKind { VideoSDS, XCLIP };
+enum class LossKind {
+  VideoSDS,  ///< video SDS with the text-to-video model (official)
+  XCLIP,     ///< ablation: X-CLIP video-text similarity
+  ImageSDS,  ///< ablation: image SDS per frame with Stable Diffusion 1.5 (the paper's "Image SDS Loss" row)
+};
+
+/// Defaults that depend on the loss: the guidance scale and timestep range of image SDS (DreamFusion /
+/// VectorFusion: s = 100, t ∈ [20, 980]) differ from the official video SDS's (s = 50, t ∈ [50, 948]).
+constexpr double kImageSDSGuidance = 100;
+constexpr int64_t kImageSDSTMin = 20, kImageSDSTMax = 980;
 
 /// The rigging inputs and settings (as `aniclipart rig`).
 struct RigInputs {
@@ -38,6 +47,8 @@ struct AnimateOptions {
   std::string model;            ///< directory, Hugging Face id, or empty ($ANICLIPART_MODEL)
   std::string variant;          ///< weight-file variant ("fp16"), empty: the plain files
   std::string xclip_model;      ///< X-CLIP model folder (--loss xclip)
+  std::string image_model;      ///< Stable Diffusion 1.x folder or Hugging Face id (--loss image-sds); empty:
+                                ///< $ANICLIPART_IMAGE_MODEL, then the SD 1.5 ids in the Hugging Face cache
   RigInputs rig;
   // video
   int64_t frames = 24;       ///< N frames seen by the video model
@@ -56,6 +67,8 @@ struct AnimateOptions {
   int64_t t_min = 50, t_max = 948;
   bool augment = true;
   bool same_noise_for_frames = false;
+  int64_t image_sds_size = 512;          ///< image SDS: frames resized to this square size (512 → 64² latents)
+  std::string image_sds_frames = "poses";  ///< image SDS: "poses" (the Q unique poses) or "all" (the N frames)
   // regularisation
   bool skeleton = true;
   double skeleton_weight = 25;
@@ -93,7 +106,7 @@ std::string effective_dtype(const AnimateOptions& options);
 std::string trajectory_spec(const AnimateOptions& options);
 void parse_trajectory_spec(const std::string& spec, AnimateOptions& options);
 
-/// "video-sds" / "xclip" ↔ LossKind. parse throws usage_error for anything else.
+/// "video-sds" / "xclip" / "image-sds" ↔ LossKind. parse throws usage_error for anything else.
 std::string loss_name(LossKind kind);
 LossKind parse_loss(const std::string& name);
 

@@ -35,6 +35,11 @@ struct RunResult {
 /// looked. Returns the model directory. Throws Error(BadInput) (exit code 2).
 std::string require_t2v_model(const std::string& spec);
 
+/// The same for --loss image-sds: a Stable Diffusion 1.x pipeline folder (--image-model DIR or id, else
+/// $ANICLIPART_IMAGE_MODEL, else stable-diffusion-v1-5/stable-diffusion-v1-5 or runwayml/stable-diffusion-v1-5
+/// in the Hugging Face cache; licence CreativeML OpenRAIL-M). Returns the folder; Error(BadInput) otherwise.
+std::string require_image_model(const std::string& spec);
+
 /// Starts a run in `out_dir` (created; an existing run folder with a checkpoint is refused — use
 /// resume_run). Writes config.json and rig.json first, then optimises.
 RunResult start_run(const AnimateOptions& options, const std::string& out_dir, const RunControl& control = {});
