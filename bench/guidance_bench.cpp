@@ -1,5 +1,6 @@
 // Benchmarks of the video SDS step (Google Benchmark): forward (augmentation, VAE encode with autograd,
-// UNet3D with classifier-free guidance) + backward to the frames. The tiny fixture pipeline, and the real
+// UNet3D with classifier-free guidance) + backward to the frames; and of the image SDS step (Stable
+// Diffusion 1.5's UNet2D per frame, frames resized to 512²). The tiny fixture pipeline, and the real
 // text-to-video-ms-1.7b architecture on random weights (no checkpoint needed; slow on the CPU, so at
 // reduced frame counts and one iteration). Peak RSS is the process's high-water mark (run one benchmark
 // per process with --benchmark_filter for a per-case figure).
@@ -11,6 +12,7 @@
 
 #include <chrono>
 
+#include "aniclipart/guidance/image_sds.h"
 #include "aniclipart/guidance/video_sds.h"
 #include "aniclipart/models/unet3d/conv_norm.h"
 #include "test_paths.h"
@@ -91,6 +93,69 @@ void BM_SDSStep_Real_256px(benchmark::State& state) {
   run_step(state, sds, state.range(0), 256);
 }
 BENCHMARK(BM_SDSStep_Real_256px)->Arg(2)->Iterations(1)->Unit(benchmark::kSecond);
+
+// ---- image SDS (the paper's ablation) ---------------------------------------------------------------------
+
+// Stable Diffusion 1.5's architecture with random weights: UNet2D (859.5 M parameters), the VAE (the same
+// configuration as text-to-video-ms-1.7b's) and the SD 1.5 scheduler config.
+m::TextToImagePipeline sd15_random_pipeline() {
+  const std::string configs = aniclipart::test::shared_path("fixtures/manifests/real_configs/");
+  m::TextToImagePipeline p;
+  p.unet = m::UNet2DConditionModel(m::UNet2DConfig::from_file(configs + "stable-diffusion-v1-5/unet/config.json"),
+                                   at::TensorOptions().dtype(at::kFloat));
+  m::init_random_weights(*p.unet, 0);
+  p.vae = m::AutoencoderKL(m::VAEConfig::from_file(configs + "text-to-video-ms-1.7b/vae/config.json"),
+                           at::TensorOptions().dtype(at::kFloat));
+  m::init_random_weights(*p.vae, 1);
+  p.scheduler =
+      m::DDIMScheduler(m::SchedulerConfig::from_file(configs + "stable-diffusion-v1-5/scheduler/scheduler_config.json"));
+  return p;
+}
+
+// One image-SDS step + backward on `frames` renders of px² (resized to the options' image size).
+void run_image_step(benchmark::State& state, g::ImageSDS& sds, int64_t frames, int64_t px) {
+  const at::Tensor base = at::rand({frames, px, px, 3});
+  double aug = 0, enc = 0, unet = 0, bwd = 0;
+  int64_t step = 0;
+  for (auto _ : state) {
+    at::Tensor x = base.clone().requires_grad_(true);
+    g::ImageSDSTrace trace;
+    trace.time_phases = true;
+    const g::SDSStep s = sds.step(x, at::detail::createCPUGenerator(1000 + step++), &trace);
+    const auto t0 = std::chrono::steady_clock::now();
+    s.loss.backward();
+    bwd += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    aug += trace.augment_ms;
+    enc += trace.encode_ms;
+    unet += trace.unet_ms;
+    benchmark::DoNotOptimize(x.grad().data_ptr());
+  }
+  const double n = static_cast<double>(step);
+  state.counters["augment_resize_ms"] = aug / n;
+  state.counters["vae_encode_fwd_ms"] = enc / n;
+  state.counters["unet_cfg_ms"] = unet / n;
+  state.counters["vae_backward_ms"] = bwd / n;
+  state.counters["peak_rss_MiB"] = peak_rss_mib();
+  state.counters["threads"] = at::get_num_threads();
+}
+
+// The tiny-sd fixture: 6 unique poses (the default 24 frames, 2 loops) at 64² → 8² latents.
+void BM_ImageSDSStep_Tiny_Q6_64px(benchmark::State& state) {
+  static g::ImageSDS sds(m::TextToImagePipeline::load(aniclipart::test::shared_path("fixtures/tiny-sd")),
+                         "a dog wagging its tail", [] { g::ImageSDSOptions o; o.image_size = 64; return o; }());
+  run_image_step(state, sds, 6, 64);
+}
+BENCHMARK(BM_ImageSDSStep_Tiny_Q6_64px)->Iterations(5)->Unit(benchmark::kMillisecond);
+
+// The real SD 1.5 architecture: `range(0)` frames rendered at 256², resized to 512² (64² latents), CFG 100.
+// The default run has Q = 6 unique poses; the CPU figure uses one (the cost is about linear in frames).
+void BM_ImageSDSStep_Real_512px(benchmark::State& state) {
+  static m::TextToImagePipeline p = sd15_random_pipeline();
+  const at::Tensor emb = at::randn({2, 77, p.unet->config.cross_attention_dim});
+  g::ImageSDS sds(p, emb, g::ImageSDSOptions{});
+  run_image_step(state, sds, state.range(0), 256);
+}
+BENCHMARK(BM_ImageSDSStep_Real_512px)->Arg(1)->Iterations(1)->Unit(benchmark::kSecond);
 
 }  // namespace
 

@@ -9,7 +9,7 @@
 #      animation_core_cuda, with the rasterizer's CUDA kernels when nvcc is there) against
 #      torch.utils.cmake_prefix_path (or $TORCH_PREFIX, e.g. a CPU LibTorch for a smoke build).
 #   3. run fp16 and bf16 at the real architecture (CFG batch 2, 24 frames, 32x32 latent = 256 px): the
-#      network timings and the VideoSDS step (--mode nets|sds|all).
+#      network timings, the VideoSDS step and the ImageSDS step with SD 1.5 (--mode nets|sds|image-sds|all).
 # Smoke test without a GPU (CPU LibTorch): TORCH_PREFIX=/usr/share/cmake/Caffe2/.. or similar, then
 #   bench/cuda/bench_t2v.sh --device cpu --tiny --dtypes fp32   (tiny-t2v configs, 4 frames at 64 px)
 set -euo pipefail
@@ -58,6 +58,18 @@ for c in unet vae; do
     cp "$root/../shared/fixtures/tiny-t2v/$c/config.json" "$third/configs-tiny/$c/config.json"
   fi
 done
+# Stable Diffusion 1.5's UNet and scheduler configs (--mode image-sds), and the tiny-sd UNet's for --tiny.
+sd_rel="fixtures/manifests/real_configs/stable-diffusion-v1-5"
+for f in unet/config.json scheduler/scheduler_config.json; do
+  if [[ ! -f "$third/configs-sd15/$f" && -f "$root/../shared/$sd_rel/$f" ]]; then
+    mkdir -p "$(dirname "$third/configs-sd15/$f")"
+    cp "$root/../shared/$sd_rel/$f" "$third/configs-sd15/$f"
+  fi
+  if [[ ! -f "$third/configs-tiny-sd/$f" && -f "$root/../shared/fixtures/tiny-sd/$f" ]]; then
+    mkdir -p "$(dirname "$third/configs-tiny-sd/$f")"
+    cp "$root/../shared/fixtures/tiny-sd/$f" "$third/configs-tiny-sd/$f"
+  fi
+done
 [[ $prepare_only -eq 1 ]] && exit 0
 
 # 2. Configure and build with LibTorch only.
@@ -101,6 +113,17 @@ if [[ $tiny -eq 1 ]]; then
     exit 2
   }
 fi
+sd_of() {
+  local dirs=("$root/../shared/$sd_rel" "$root/shared/$sd_rel" "$third/configs-sd15")
+  [[ $tiny -eq 1 ]] && dirs=("$root/../shared/fixtures/tiny-sd" "$root/shared/fixtures/tiny-sd" "$third/configs-tiny-sd")
+  for d in "${dirs[@]}"; do
+    [[ -f "$d/$1" ]] && { echo "$d/$1"; return; }
+  done
+  echo "bench_t2v: no Stable Diffusion $1 found (run --prepare-only on the dev machine)" >&2
+  exit 2
+}
 unet_cfg="$(config_of unet)"; vae_cfg="$(config_of vae)"; sched_cfg="$(scheduler_of)"
+sd_unet_cfg="$(sd_of unet/config.json)"; sd_sched_cfg="$(sd_of scheduler/scheduler_config.json)"
 "$build/t2v_cuda_bench" --unet-config "$unet_cfg" --vae-config "$vae_cfg" --scheduler-config "$sched_cfg" \
+  --sd-unet-config "$sd_unet_cfg" --sd-scheduler-config "$sd_sched_cfg" \
   ${run_args[@]+"${run_args[@]}"}

@@ -5,13 +5,16 @@
 //
 //   t2v_cuda_bench [--unet-config F] [--vae-config F] [--frames 24] [--latent 32] [--iters 10] [--warmup 3]
 //                  [--dtypes fp16,bf16] [--device cuda|cpu] [--no-vae]
-//                  [--mode nets|sds|all] [--scheduler-config F] [--tiny]
+//                  [--mode nets|sds|image-sds|all] [--scheduler-config F] [--tiny]
+//                  [--sd-unet-config F] [--sd-scheduler-config F] [--image-frames 6] [--image-size 512]
 // --device cpu with a tiny config is the smoke test used on machines without a GPU.
 // --mode sds (part of the default `all`) times guidance::VideoSDS::step + loss.backward() as the animate loop
 // calls it: frames [F, 8·latent, 8·latent, 3] requiring grad → shared augmentation → VAE encode with autograd →
 // UNet3D CFG batch 2 → g → backward into the frames, one CPU generator per step; it prints ms per step with
 // its breakdown (augment, VAE encode fwd, UNet ×2, VAE backward) and the peak CUDA memory, with VAE encoder
-// checkpointing off and on. --tiny: the tiny fixture sizes (4 frames, 8×8 latent, 2 iterations, fp32 on the
+// checkpointing off and on. --mode image-sds (also part of `all`) times guidance::ImageSDS::step + backward with
+// Stable Diffusion 1.5's UNet2D (the paper's ablation): --image-frames renders of 256² (the Q unique poses of
+// a default run) resized to --image-size² (512 → 64² latents), CFG 100. --tiny: the tiny fixture sizes (4 frames, 8×8 latent, 2 iterations, fp32 on the
 // CPU) for a smoke run; pass the tiny configs with --unet-config/--vae-config (bench_t2v.sh --tiny does).
 #include <ATen/ATen.h>
 #include <c10/core/DeviceGuard.h>
@@ -31,7 +34,9 @@
 #if defined(T2V_BENCH_SDS)
 #include <ATen/CPUGeneratorImpl.h>
 
+#include "aniclipart/guidance/image_sds.h"
 #include "aniclipart/guidance/video_sds.h"
+#include "aniclipart/models/pipeline/text_to_image.h"
 #include "aniclipart/models/pipeline/text_to_video.h"
 #endif
 
@@ -53,6 +58,10 @@ struct Args {
   std::string mode = "all";  // nets | sds | all
   std::string scheduler_config =
       "../shared/fixtures/manifests/real_configs/text-to-video-ms-1.7b/scheduler/scheduler_config.json";
+  std::string sd_unet_config = "../shared/fixtures/manifests/real_configs/stable-diffusion-v1-5/unet/config.json";
+  std::string sd_scheduler_config =
+      "../shared/fixtures/manifests/real_configs/stable-diffusion-v1-5/scheduler/scheduler_config.json";
+  int64_t image_frames = 6, image_size = 512;
   bool tiny = false;
 };
 
@@ -74,8 +83,14 @@ Args parse(int argc, char** argv) {
     else if (k == "--no-vae") a.vae = false;
     else if (k == "--mode") a.mode = next();
     else if (k == "--scheduler-config") a.scheduler_config = next();
+    else if (k == "--sd-unet-config") a.sd_unet_config = next();
+    else if (k == "--sd-scheduler-config") a.sd_scheduler_config = next();
+    else if (k == "--image-frames") a.image_frames = std::stoll(next());
+    else if (k == "--image-size") a.image_size = std::stoll(next());
     else if (k == "--tiny") {
       a.tiny = true;
+      a.image_frames = 2;
+      a.image_size = 64;
       a.frames = 4;
       a.latent = 8;
       a.iters = 2;
@@ -89,8 +104,8 @@ Args parse(int argc, char** argv) {
       throw aniclipart::usage_error("unknown option " + k);
     }
   }
-  if (a.mode != "nets" && a.mode != "sds" && a.mode != "all")
-    throw aniclipart::usage_error("--mode must be nets, sds or all, got " + a.mode);
+  if (a.mode != "nets" && a.mode != "sds" && a.mode != "image-sds" && a.mode != "all")
+    throw aniclipart::usage_error("--mode must be nets, sds, image-sds or all, got " + a.mode);
   return a;
 }
 
@@ -238,6 +253,57 @@ void run_sds(const Args& a, const at::Device& device, const std::string& name, a
                 bwd / n, peak_text(peak_gib(device)).c_str());
   }
 }
+
+// guidance::ImageSDS step + backward with SD 1.5's UNet2D (random weights) and the VAE.
+void run_image_sds(const Args& a, const at::Device& device, const std::string& name, at::ScalarType dtype) {
+  const auto opts = at::TensorOptions().device(device).dtype(dtype);
+  m::TextToImagePipeline p;
+  p.unet = m::UNet2DConditionModel(m::UNet2DConfig::from_file(a.sd_unet_config), opts);
+  m::init_random_weights(*p.unet, 0);
+  p.vae = m::AutoencoderKL(m::VAEConfig::from_file(a.vae_config), opts);
+  m::init_random_weights(*p.vae, 1);
+  p.scheduler = m::DDIMScheduler(m::SchedulerConfig::from_file(a.sd_scheduler_config));
+  at::manual_seed(0);
+  const at::Tensor text = at::randn({2, 77, p.unet->config.cross_attention_dim}, opts);  // [uncond; cond]
+  const int64_t px = a.tiny ? 32 : 256;  // the render size; ImageSDS resizes to image_size
+  const at::Tensor base = at::rand({a.image_frames, px, px, 3}, at::TensorOptions().device(device));
+  for (bool checkpoint : {false, true}) {
+    aniclipart::guidance::ImageSDSOptions o;  // s = 100, t ∈ [20, 980], augmentation on
+    o.image_size = a.image_size;
+    o.checkpoint_encoder = checkpoint;
+    aniclipart::guidance::ImageSDS sds(p, text, o);
+    double aug = 0, enc = 0, unet = 0, bwd = 0, total = 0;
+    int64_t counted = 0;
+    reset_peak(device);
+    for (int64_t i = 0; i < a.warmup + a.iters; ++i) {
+      at::Tensor x = base.clone().requires_grad_(true);
+      aniclipart::guidance::ImageSDSTrace trace;
+      trace.time_phases = true;
+      sync(device);
+      const auto t0 = std::chrono::steady_clock::now();
+      const auto s = sds.step(x, at::detail::createCPUGenerator(static_cast<uint64_t>(1000 + i)), &trace);
+      const auto t1 = std::chrono::steady_clock::now();
+      s.loss.backward();
+      sync(device);
+      const auto t2 = std::chrono::steady_clock::now();
+      if (i < a.warmup) continue;
+      aug += trace.augment_ms;
+      enc += trace.encode_ms;
+      unet += trace.unet_ms;
+      bwd += std::chrono::duration<double, std::milli>(t2 - t1).count();
+      total += std::chrono::duration<double, std::milli>(t2 - t0).count();
+      ++counted;
+    }
+    const double n = static_cast<double>(counted);
+    std::printf("%s  ImageSDS step + backward (SD 1.5 UNet2D, %lld frames %lldx%lld -> %lldx%lld, CFG 100, "
+                "checkpointing %s): %.1f ms/step = augment+resize %.1f + VAE encode fwd %.1f + UNet x2 %.1f + VAE "
+                "backward %.1f; peak %s\n",
+                name.c_str(), static_cast<long long>(a.image_frames), static_cast<long long>(px),
+                static_cast<long long>(px), static_cast<long long>(a.image_size), static_cast<long long>(a.image_size),
+                checkpoint ? "on" : "off", total / n, aug / n, enc / n, unet / n, bwd / n,
+                peak_text(peak_gib(device)).c_str());
+  }
+}
 #endif
 
 }  // namespace
@@ -254,11 +320,12 @@ int main(int argc, char** argv) {
       const at::ScalarType dt = d == "fp16" ? at::kHalf : d == "bf16" ? at::kBFloat16 : d == "fp32" ? at::kFloat
                                                                                                    : at::kByte;
       if (dt == at::kByte) throw aniclipart::usage_error("--dtypes entries must be fp16, bf16 or fp32, got " + d);
-      if (a.mode != "sds") run_dtype(a, device, d, dt);
+      if (a.mode == "nets" || a.mode == "all") run_dtype(a, device, d, dt);
 #if defined(T2V_BENCH_SDS)
-      if (a.mode != "nets") run_sds(a, device, d, dt);
+      if (a.mode == "sds" || a.mode == "all") run_sds(a, device, d, dt);
+      if (a.mode == "image-sds" || a.mode == "all") run_image_sds(a, device, d, dt);
 #else
-      if (a.mode == "sds") throw aniclipart::usage_error("--mode sds: built without the guidance module");
+      if (a.mode != "nets") throw aniclipart::usage_error("--mode " + a.mode + ": built without the guidance module");
 #endif
     }
     return 0;
