@@ -41,3 +41,12 @@ if(TARGET aniclipart_rig AND TARGET aniclipart_svg)
   target_compile_definitions(bench_rig_quality PRIVATE ANICLIPART_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                                         ANICLIPART_SHARED_DIR="${ANICLIPART_SHARED_DIR}")
 endif()
+
+# The GPU benchmark program (bench/cuda/t2v_cuda_bench.cpp) also builds in the main tree, so CI keeps it
+# compiling and it can be smoke-run on the CPU: t2v_cuda_bench --device cpu --tiny --dtypes fp32 with the
+# tiny-t2v / tiny-sd configs (bench/cuda/bench_t2v.sh builds it against a CUDA LibTorch for the real figures).
+if(TARGET aniclipart_guidance)
+  add_executable(t2v_cuda_bench cuda/t2v_cuda_bench.cpp)
+  target_link_libraries(t2v_cuda_bench PRIVATE aniclipart_guidance aniclipart_models)
+  target_compile_definitions(t2v_cuda_bench PRIVATE T2V_BENCH_SDS=1)
+endif()
