@@ -14,7 +14,7 @@ packages=(
   googletest libgtest-dev libgmock-dev libbenchmark-dev
   clang libclang-rt-14-dev
   librsvg2-bin openclipart-svg
-  libzip-dev librlottie-dev chromium
+  libzip-dev librlottie-dev chromium libcpp-httplib-dev
 )
 # Node.js and npm may come from elsewhere (a newer Node than Debian's); only install Debian's when absent.
 command -v npm >/dev/null 2>&1 || packages+=(nodejs npm)
@@ -51,5 +51,12 @@ if [ ! -f "$clip/node_modules/@lottie-animation-community/lottie-specs/package.j
   mkdir -p "$clip"
   (cd "$clip" && [ -f package.json ] || echo '{"name":"aniclipart-test-clipart","private":true}' > package.json)
   (cd "$clip" && npm install --silent --no-audit --no-fund @lottie-animation-community/lottie-specs@0.3.2 >/dev/null)
+fi
+# puppeteer-core for the studio's browser test (drives Debian's chromium; no browser download).
+node_dir="$here/third_party/node"
+if [ ! -f "$node_dir/node_modules/puppeteer-core/package.json" ]; then
+  mkdir -p "$node_dir"
+  (cd "$node_dir" && [ -f package.json ] || echo '{"name":"aniclipart-test-node","private":true}' > package.json)
+  (cd "$node_dir" && PUPPETEER_SKIP_DOWNLOAD=1 npm install --silent --no-audit --no-fund puppeteer-core@23.11.1 >/dev/null)
 fi
 echo "setup: ok" >&2

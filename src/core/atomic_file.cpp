@@ -9,6 +9,7 @@
 #include <mutex>
 #include <set>
 #include <sstream>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include "aniclipart/core/error.h"
@@ -69,6 +70,20 @@ void install_interrupt_cleanup() {
   std::signal(SIGTERM, cleanup_on_signal);
 }
 
+namespace {
+
+// The process umask, read without changing it (umask(2) can only be read by setting it, which would race
+// with files other threads create meanwhile): /proc/self/status "Umask:", else the usual 022.
+mode_t current_umask() {
+  std::ifstream in("/proc/self/status");
+  std::string line;
+  while (std::getline(in, line))
+    if (line.rfind("Umask:", 0) == 0) return static_cast<mode_t>(std::stoul(line.substr(6), nullptr, 8));
+  return 022;
+}
+
+}  // namespace
+
 void write_via_temp(const std::string& path, const std::function<void(const std::string&)>& produce) {
   const std::string tmp = temp_name_for(path);
   register_temp(tmp);
@@ -79,6 +94,9 @@ void write_via_temp(const std::string& path, const std::function<void(const std:
     unregister_temp(tmp);
     throw;
   }
+  // Libraries that create the file themselves may choose their own mode (giflib: 0600); outputs get the
+  // mode of any new file instead, 0666 less the umask (0644 usually), like fopen's.
+  ::chmod(tmp.c_str(), static_cast<mode_t>(0666) & ~current_umask());
   if (std::rename(tmp.c_str(), path.c_str()) != 0) {
     const std::string why = errno_text();
     std::remove(tmp.c_str());

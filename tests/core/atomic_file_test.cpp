@@ -5,6 +5,10 @@
 #include <filesystem>
 #include <stdexcept>
 
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
 #include "aniclipart/core/error.h"
 #include "test_paths.h"
 
@@ -68,4 +72,28 @@ TEST(read_file, missing_file_names_it) {
     EXPECT_EQ(e.exit_code(), 2);
     EXPECT_NE(std::string(e.what()).find("/nonexistent/file.svg"), std::string::npos);
   }
+}
+
+TEST(write_via_temp, outputs_get_the_umask_mode_even_when_the_writer_creates_the_file_0600) {
+  // giflib's EGifOpenFileName creates its file 0600; every output must get 0666 & ~umask like fopen's.
+  auto d = scratch("mode");
+  const mode_t old = ::umask(022);
+  const std::string p = (d / "out.gif").string();
+  core::write_via_temp(p, [](const std::string& tmp) {
+    const int fd = ::open(tmp.c_str(), O_CREAT | O_WRONLY | O_TRUNC, 0600);
+    ASSERT_GE(fd, 0);
+    ASSERT_EQ(::write(fd, "GIF89a", 6), 6);
+    ::close(fd);
+  });
+  const std::string q = (d / "out.txt").string();
+  core::write_file_atomic(q, "text");
+  ::umask(027);
+  const std::string r = (d / "private.txt").string();
+  core::write_file_atomic(r, "text");
+  ::umask(old);
+  auto mode = [](const std::string& f) { return fs::status(f).permissions() & fs::perms::all; };
+  const fs::perms rw_r_r = fs::perms::owner_read | fs::perms::owner_write | fs::perms::group_read | fs::perms::others_read;
+  EXPECT_EQ(mode(p), rw_r_r);
+  EXPECT_EQ(mode(q), rw_r_r);
+  EXPECT_EQ(mode(r), fs::perms::owner_read | fs::perms::owner_write | fs::perms::group_read);
 }
