@@ -398,7 +398,7 @@ RunResult optimise_folder(const fs::path& dir, const RunControl& control) {
       if (o.preview_every > 0 && done % o.preview_every == 0 && done < o.steps) {
         write_preview(opt.animation(config_text), dir, done);
       }
-      if (g_stop_signal != 0) {
+      if (g_stop_signal != 0 || (control.should_stop && control.should_stop())) {
         if (bar) bar->finish();
         opt.save_checkpoint(dir.string());
         anim::write_animation(join(dir, "anim.json"), opt.animation(config_text));

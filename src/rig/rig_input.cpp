@@ -22,6 +22,12 @@ namespace {
 KeypointInput given_keypoints(const RigInputOptions& o, double frame_width, double frame_height, bool& have) {
   KeypointInput given;
   have = false;
+  if (o.canvas_keypoints) {
+    given = *o.canvas_keypoints;
+    given.rig_template = "given";
+    have = true;
+    return given;
+  }
   if (!o.keypoints.empty()) {
     const KeypointFile kf = read_keypoint_svg_file(o.keypoints);
     const double w = kf.view_width > 0 ? kf.view_width : frame_width;

@@ -19,8 +19,11 @@ struct RunControl {
   bool progress = true;     ///< progress bar and messages on stderr
   /// Replaces the guidance built from options.model (tests with a stand-in loss). Called once per run.
   std::function<GuidanceFn(const AnimateOptions&)> guidance_factory;
-  /// Called after every step (tests, benchmarks).
+  /// Called after every step (tests, benchmarks, the studio's progress).
   std::function<void(const StepReport&, const AnimationOptimizer&)> on_step;
+  /// Polled after every step: true stops the run as Ctrl-C does (checkpoint and anim.json written,
+  /// RunResult::interrupted set), so it can be resumed (the studio's Stop button).
+  std::function<bool()> should_stop;
 };
 
 struct RunResult {

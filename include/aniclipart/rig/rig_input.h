@@ -3,6 +3,7 @@
 // or COCO pose JSON), skeleton and layer files. Canvas pixels.
 #pragma once
 
+#include <optional>
 #include <string>
 
 #include "aniclipart/rig/rig.h"
@@ -20,6 +21,9 @@ struct RigInputOptions {
   RigTemplate rig_template = RigTemplate::Auto;  ///< automatic keypoints: person template auto|human|none
   double canvas = 256;     ///< the square canvas size (px)
   bool subdivide = false;  ///< split path segments at mesh edges (SVG only; ignored for a PNG)
+  /// Keypoints (with bones and names) already in canvas pixels, e.g. edited by hand in the studio; when
+  /// set they are used as given (Rig::rig_template "given") and the keypoint/pose/skeleton files are ignored.
+  std::optional<KeypointInput> canvas_keypoints;
 };
 
 /// A rigged input and the scene it was rigged from.
