@@ -234,6 +234,8 @@ json RunManager::model_status() const {
 json RunManager::start(const json& request) {
   if (!request.is_object()) throw usage_error("the run request must be a JSON object");
   const std::string project = request.value("project", std::string());
+  if (request.value("loss", std::string()) == "xclip" && options_.xclip_model.empty())
+    throw ModelMissing("--loss xclip needs an X-CLIP model: start the studio with --xclip DIR");
   animate::AnimateOptions o = options_from_request(request, options_);
   o.input = projects_.source_path(project);  // NotFound for unknown projects
   o.rig.rig = projects_.rig_path(project);
@@ -243,8 +245,6 @@ json RunManager::start(const json& request) {
   } catch (const Error& e) {
     throw ModelMissing(e.what());
   }
-  if (o.loss == animate::LossKind::XCLIP && o.xclip_model.empty())
-    throw ModelMissing("--loss xclip needs an X-CLIP model: start the studio with --xclip DIR");
   auto run = std::make_unique<Run>();
   run->id = new_id('r');
   run->project = project;
