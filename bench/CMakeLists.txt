@@ -1,5 +1,5 @@
 # Benchmarks of every hot path (Google Benchmark). Figures go to docs/BENCHMARKS.md.
-foreach(b svg raster models rig deform guidance export animate)
+foreach(b svg raster models rig deform guidance export animate studio)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${b}_bench.cpp AND TARGET aniclipart_${b})
     add_executable(bench_${b} ${b}_bench.cpp)
     target_link_libraries(bench_${b} PRIVATE aniclipart_${b} benchmark::benchmark)
@@ -14,6 +14,14 @@ foreach(b svg raster models rig deform guidance export animate)
                                                   ANICLIPART_SHARED_DIR="${ANICLIPART_SHARED_DIR}")
   endif()
 endforeach()
+
+# The studio's private headers (ProjectStore) and the HTTP client.
+if(TARGET bench_studio)
+  find_package(PkgConfig REQUIRED)
+  pkg_check_modules(CPP_HTTPLIB_BENCH REQUIRED IMPORTED_TARGET cpp-httplib)
+  target_include_directories(bench_studio PRIVATE ${PROJECT_SOURCE_DIR}/src)
+  target_link_libraries(bench_studio PRIVATE PkgConfig::CPP_HTTPLIB_BENCH nlohmann_json::nlohmann_json)
+endif()
 
 # Raster export formats (module video): GIF, WebP, MP4, PNG sequence, sprite sheet of a rendered
 # clipart animation (the test animations of tests/video, which need the svg and raster modules).

@@ -240,6 +240,7 @@ json ProjectStore::rig(const std::string& id, const RigSettings& settings, const
   core::write_file_atomic((dir / "rig.json").string(), rig::rig_to_json(in.rig, in.scene_svg));
   meta["settings"] = settings_json(settings);
   core::write_file_atomic((dir / "project.json").string(), meta.dump(2) + "\n");
+  warm_pose(id);  // the ARAP factorisation now, so that every pose request answers in a few ms
   return view(id);
 }
 
@@ -257,26 +258,34 @@ json ProjectStore::put_rig_json(const std::string& id, const std::string& text) 
     throw input_error("rig.json", std::string("this rig is of ") + (png ? "an SVG" : "a PNG") +
                                       " clipart, but the project's clipart is " + (png ? "a PNG" : "an SVG"));
   core::write_file_atomic((dir / "rig.json").string(), text);
+  warm_pose(id);
   return view(id);
+}
+
+std::shared_ptr<ProjectStore::PoseState> ProjectStore::pose_state(const std::string& id, const std::string& text) {
+  std::lock_guard<std::mutex> lock(mu_);
+  auto& slot = poses_[id];
+  if (!slot || slot->rig_json != text) {
+    auto fresh = std::make_shared<PoseState>();
+    fresh->rig_json = text;
+    fresh->rigged = anim::rigged_from_json(text, "rig.json");
+    slot = fresh;
+  }
+  return slot;
+}
+
+void ProjectStore::warm_pose(const std::string& id) {
+  const std::shared_ptr<PoseState> state = pose_state(id, rig_json(id));
+  std::lock_guard<std::mutex> lock(state->mu);
+  if (!state->deformers.count("arap"))
+    state->deformers.emplace("arap", anim::make_deformer(state->rigged, anim::DeformMethod::Arap, 3000, "rig.json"));
 }
 
 json ProjectStore::pose(const std::string& id, const std::vector<svg::Vec2>& keypoints, const std::string& method) {
   const auto t0 = std::chrono::steady_clock::now();
   const anim::DeformMethod m = anim::parse_deform_method(method, "method");
   if (m == anim::DeformMethod::None) throw usage_error("method must be arap or lbs");
-  const std::string text = rig_json(id);
-  std::shared_ptr<PoseState> state;
-  {
-    std::lock_guard<std::mutex> lock(mu_);
-    auto& slot = poses_[id];
-    if (!slot || slot->rig_json != text) {
-      auto fresh = std::make_shared<PoseState>();
-      fresh->rig_json = text;
-      fresh->rigged = anim::rigged_from_json(text, "rig.json");
-      slot = fresh;
-    }
-    state = slot;
-  }
+  const std::shared_ptr<PoseState> state = pose_state(id, rig_json(id));
   std::lock_guard<std::mutex> lock(state->mu);
   const rig::Rig& r = state->rigged.rig;
   if (keypoints.size() != r.keypoints.size())

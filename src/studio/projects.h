@@ -61,6 +61,10 @@ class ProjectStore {
 
  private:
   std::filesystem::path existing_dir(const std::string& id) const;
+  // The cached deformers of `id` for rig.json text `text` (rebuilt when the rig changed).
+  std::shared_ptr<PoseState> pose_state(const std::string& id, const std::string& text);
+  // Builds the ARAP deformer of the current rig ahead of the first pose request.
+  void warm_pose(const std::string& id);
   std::mutex& project_mutex(const std::string& id);
   const Workspace& ws_;
   std::mutex mu_;

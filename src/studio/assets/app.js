@@ -21,7 +21,9 @@
 //                    progress.run-progress button.run-stop button.run-resume img.run-preview .run-error
 //   Results          #gallery: .result[data-id][data-status] with button.result-open;
 //                    #result-detail[data-id]: #downloads a.download[data-format=F][download] for every
-//                    format; #player (iframe, left column; data-src = the export/html URL it plays)
+//                    format (class "disabled" for the vector formats of a PNG run); #player (iframe,
+//                    left column; data-src = the export/html URL it plays, data-loaded = "1" once shown),
+//                    #player-gif (a PNG run's GIF, shown instead of the vector player)
 
 const SVGNS = 'http://www.w3.org/2000/svg';
 const CANVAS = 256;
@@ -31,6 +33,8 @@ const FORMATS = [
   ['lottie', 'Lottie JSON'], ['dotlottie', 'dotLottie'], ['html', 'HTML player'],
 ];
 const ACTIVE = new Set(['queued', 'running', 'stopping']);
+// formats made from vector paths: a run of a PNG clipart has none of them
+const VECTOR_FORMATS = new Set(['svg', 'svg-frames', 'lottie', 'dotlottie', 'html']);
 
 const $ = (sel, root = document) => root.querySelector(sel);
 const $$ = (sel, root = document) => Array.from(root.querySelectorAll(sel));
@@ -887,6 +891,10 @@ function fmtEta(s) {
   if (m < 60) return `${m} min ${Math.round(s - m * 60)} s`;
   return `${Math.floor(m / 60)} h ${m % 60} min`;
 }
+function fmtLoss(v) {
+  const a = Math.abs(v);
+  return a !== 0 && (a >= 1e5 || a < 1e-3) ? v.toExponential(3) : v.toPrecision(5);
+}
 function projectName(id) {
   const p = state.projects.find((q) => q.id === id);
   return p ? p.name : id;
@@ -922,7 +930,7 @@ function updateRunRow(row, run) {
   $('.run-project', row).textContent = projectName(run.project);
   const steps = run.steps || 0;
   $('.run-step', row).textContent = `step ${run.step || 0}/${steps}`;
-  $('.run-loss', row).textContent = typeof run.loss === 'number' ? run.loss.toFixed(4) : '–';
+  $('.run-loss', row).textContent = typeof run.loss === 'number' && run.step > 0 ? fmtLoss(run.loss) : '–';
   $('.run-eta', row).textContent = st === 'running' ? fmtEta(run.eta_s) || '…' : '–';
   const prog = $('.run-progress', row);
   prog.max = Math.max(1, steps);
@@ -1026,16 +1034,23 @@ function renderGallery(runs) {
   for (const c of cards.values()) c.remove();
   if (!runs.length) g.innerHTML = '<p class="hint">No runs yet: start one in Animate.</p>';
   else for (const p of $$('p.hint', g)) p.remove();
-  if (state.resultId && state.runs.has(state.resultId) && $('#result-detail').dataset.id !== state.resultId &&
-      canPlay(state.runs.get(state.resultId))) {
-    openResult(state.resultId).catch(showError);
+}
+
+async function projectKind(id) {
+  let p = state.projects.find((q) => q.id === id);
+  if (!p) {
+    await refreshProjects().catch(() => {});
+    p = state.projects.find((q) => q.id === id);
   }
+  return p ? p.kind : 'svg';
 }
 
 async function openResult(id) {
   const run = state.runs.get(id);
   if (!run) return;
   state.resultId = id;
+  const bitmap = (await projectKind(run.project)) === 'png';
+  if (state.resultId !== id) return;
   const detail = $('#result-detail');
   detail.dataset.id = id;
   detail.hidden = false;
@@ -1050,14 +1065,32 @@ async function openResult(id) {
     a.href = base + fmt;
     a.setAttribute('download', '');
     a.textContent = label;
+    if (bitmap && VECTOR_FORMATS.has(fmt)) {
+      a.classList.add('disabled');
+      a.setAttribute('aria-disabled', 'true');
+      a.title = 'vector formats need an SVG clipart (this run animates a PNG)';
+    }
     dl.append(a);
   }
+  $('#downloads-note').hidden = !bitmap;
   for (const c of $$('#gallery .result')) c.classList.toggle('current', c.dataset.id === id);
-  // the export is sent as an attachment, which an iframe would download: play its text instead
-  const frame = $('#player');
-  frame.dataset.src = `${base}html`;
-  frame.dataset.loaded = '0';
   $('#player-empty').hidden = true;
+  const frame = $('#player');
+  const gif = $('#player-gif');
+  frame.dataset.loaded = '0';
+  if (bitmap) {
+    // no vector player for a bitmap: the GIF plays instead
+    frame.hidden = true;
+    frame.removeAttribute('srcdoc');
+    gif.hidden = false;
+    gif.src = `${base}gif?t=${encodeURIComponent(run.step || 0)}`;
+    return;
+  }
+  gif.hidden = true;
+  gif.removeAttribute('src');
+  frame.hidden = false;
+  // played from its text (srcdoc), which works whether or not the server sends it as an attachment
+  frame.dataset.src = `${base}html`;
   const html = await api(`${base}html`);
   if (state.resultId !== id) return;
   frame.onload = () => { frame.dataset.loaded = '1'; };
@@ -1104,7 +1137,7 @@ async function runAction(id, action) {
 async function loadStatus() {
   const s = await api('/api/status');
   state.status = s;
-  $('#version').textContent = s.version ? `v${s.version}` : '';
+  $('#version').textContent = s.version ? (/^\d/.test(s.version) ? `v${s.version}` : s.version) : '';
   $('#version').title = s.workspace ? `workspace: ${s.workspace}` : '';
   const ok = !s.model || s.model.ok !== false;
   const notice = $('#model-notice');
@@ -1210,6 +1243,13 @@ function wire() {
   }));
 
   // Results
+  $('#downloads').addEventListener('click', (e) => {
+    const a = e.target.closest('a.download');
+    if (a && a.classList.contains('disabled')) {
+      e.preventDefault();
+      showError(a.title);
+    }
+  });
   $('#gallery').addEventListener('click', guard(async (e) => {
     const b = e.target.closest('.result-open');
     if (b) await openResult(b.closest('.result').dataset.id);
