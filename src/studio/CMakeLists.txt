@@ -20,3 +20,9 @@ aniclipart_add_module(studio
   PRIVATE_DEPS aniclipart::animate aniclipart::anim aniclipart::rig aniclipart::svg aniclipart::imageio
                aniclipart::deform aniclipart::raster aniclipart::vector_anim aniclipart::video
                nlohmann_json::nlohmann_json PkgConfig::CPP_HTTPLIB PkgConfig::ANICLIPART_LIBZIP aniclipart_torch)
+
+# Page development: serve src/studio/assets/ live (edit, reload the page) instead of the embedded copies.
+option(ANICLIPART_STUDIO_LIVE_ASSETS "studio serves its page from the source folder (development)" OFF)
+if(ANICLIPART_STUDIO_LIVE_ASSETS)
+  target_compile_definitions(aniclipart_studio PRIVATE ANICLIPART_STUDIO_ASSETS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/assets")
+endif()

@@ -4,6 +4,8 @@
 #include <ATen/Parallel.h>
 
 #include <cstdio>
+#include <cstdlib>
+#include <filesystem>
 #include <memory>
 #include <thread>
 
@@ -29,6 +31,33 @@ struct HttpError : std::runtime_error {
   HttpError(int s, const std::string& m) : std::runtime_error(m), status(s) {}
   int status;
 };
+
+// Page developers can serve the assets from a folder instead of the copies built into the binary:
+// $ANICLIPART_STUDIO_ASSETS, or the source folder when built with -DANICLIPART_STUDIO_LIVE_ASSETS=ON.
+// `name` is a plain file name (the routes only match [A-Za-z0-9_.-]+ and "index.html").
+bool live_asset(const std::string& name, std::string& bytes) {
+  const char* env = std::getenv("ANICLIPART_STUDIO_ASSETS");
+  std::string dir = env && *env ? env : "";
+#ifdef ANICLIPART_STUDIO_ASSETS_DIR
+  if (dir.empty()) dir = ANICLIPART_STUDIO_ASSETS_DIR;
+#endif
+  if (dir.empty() || name.find('/') != std::string::npos || name.rfind("..", 0) == 0) return false;
+  std::error_code ec;
+  const std::string path = dir + "/" + name;
+  if (!std::filesystem::is_regular_file(path, ec)) return false;
+  bytes = core::read_file(path);
+  return true;
+}
+
+// An asset's bytes: live from the folder when one is set, else the embedded copy. False when unknown.
+bool asset(const std::string& name, std::string& bytes) {
+  if (live_asset(name, bytes)) return true;
+  const auto& a = detail::embedded_assets();
+  auto it = a.find(name);
+  if (it == a.end()) return false;
+  bytes = it->second;
+  return true;
+}
 
 void send_json(httplib::Response& res, const json& j, int status = 200) {
   res.status = status;
@@ -143,17 +172,17 @@ void StudioServer::Impl::routes() {
 
   // ---- the page
   http.Get("/", [](const httplib::Request&, httplib::Response& res) {
-    const auto& a = detail::embedded_assets();
-    auto it = a.find("index.html");
-    if (it == a.end()) return send_error(res, 500, "the page was not built into this binary");
-    res.set_content(it->second, "text/html; charset=utf-8");
+    std::string bytes;
+    if (!asset("index.html", bytes)) return send_error(res, 500, "the page was not built into this binary");
+    res.set_header("Cache-Control", "no-cache");
+    res.set_content(std::move(bytes), "text/html; charset=utf-8");
   });
   http.Get(R"(/static/([A-Za-z0-9_.-]+))", [](const httplib::Request& req, httplib::Response& res) {
-    const auto& a = detail::embedded_assets();
-    auto it = a.find(req.matches[1].str());
-    if (it == a.end()) return send_error(res, 404, "no such file");
+    const std::string name = req.matches[1].str();
+    std::string bytes;
+    if (name.rfind("..", 0) == 0 || !asset(name, bytes)) return send_error(res, 404, "no such file");
     res.set_header("Cache-Control", "no-cache");
-    res.set_content(it->second, mime_of(it->first));
+    res.set_content(std::move(bytes), mime_of(name));
   });
 
   // ---- status
@@ -176,7 +205,7 @@ void StudioServer::Impl::routes() {
       const auto& a = detail::embedded_assets();
       auto it = a.find("dancer.svg");
       if (it == a.end()) throw HttpError(500, "the example was not built into this binary");
-      send_json(res, projects.create(it->second, "dancer.svg"), 201);
+      send_json(res, projects.create(it->second, "dancer.svg"), 201);  // always the built-in example
     });
   });
   http.Get("/api/projects", [this](const httplib::Request&, httplib::Response& res) {
