@@ -856,17 +856,26 @@ async function startRun(e) {
 async function refreshRuns() {
   const r = await api('/api/runs');
   const seen = new Set();
-  for (const run of r.runs || []) {
+  // oldest first, so that runs seen for the first time get their order numbers chronologically
+  for (const run of [...(r.runs || [])].reverse()) {
     seen.add(run.id);
+    noteRun(run);
     state.runs.set(run.id, run);
   }
   for (const id of [...state.runs.keys()]) if (!seen.has(id)) state.runs.delete(id);
   renderRuns();
 }
 
+// order of first sight: breaks ties of `created` (whole seconds) between runs
+const runOrder = new Map();
+function noteRun(run) {
+  if (!runOrder.has(run.id)) runOrder.set(run.id, runOrder.size);
+}
+
 let renderRunsTimer = 0;
 function upsertRun(run) {
   if (!run || !run.id) return;
+  noteRun(run);
   state.runs.set(run.id, run);
   if (!renderRunsTimer) {
     renderRunsTimer = requestAnimationFrame(() => {
@@ -880,7 +889,7 @@ function sortedRuns() {
   return [...state.runs.values()].sort((a, b) => {
     const ca = a.created || '', cb = b.created || '';
     if (ca !== cb) return ca < cb ? 1 : -1;
-    return a.id < b.id ? 1 : -1;
+    return (runOrder.get(b.id) || 0) - (runOrder.get(a.id) || 0);
   });
 }
 

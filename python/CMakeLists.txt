@@ -1,0 +1,37 @@
+# The Python module `aniclipart` (pybind11 from Debian, against Debian's LibTorch and libtorch_python, so
+# torch tensors cross without copies and autograd runs through our operators). Built into
+# <build>/python/aniclipart/ next to the package's .py files, so PYTHONPATH=<build>/python works, and
+# installed by `pip install --no-build-isolation ./python` (python/setup.py drives this CMake tree).
+# Debian's interpreter (it sees python3-torch); a `python3` earlier on PATH may be another one.
+if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+  set(Python3_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "the Python the module is built for")
+endif()
+if(NOT DEFINED PYTHON_EXECUTABLE)
+  set(PYTHON_EXECUTABLE ${Python3_EXECUTABLE} CACHE FILEPATH "the Python pybind11 builds for")
+endif()
+find_package(Python3 COMPONENTS Interpreter Development.Module)
+find_package(pybind11 CONFIG QUIET)
+find_library(ANICLIPART_TORCH_PYTHON torch_python PATHS ${TORCH_INSTALL_PREFIX}/lib /usr/lib/x86_64-linux-gnu)
+if(NOT (Python3_FOUND AND pybind11_FOUND AND ANICLIPART_TORCH_PYTHON))
+  message(STATUS "aniclipart: the Python module is skipped (needs python3-dev, pybind11-dev and libtorch_python)")
+  return()
+endif()
+
+pybind11_add_module(_aniclipart MODULE src/module.cpp src/scene.cpp src/rig.cpp src/animation.cpp)
+target_link_libraries(_aniclipart PRIVATE aniclipart::animate aniclipart::anim aniclipart::rig aniclipart::svg
+  aniclipart::raster aniclipart::deform aniclipart::eval aniclipart::imageio aniclipart::core aniclipart_torch ${ANICLIPART_TORCH_PYTHON}
+  nlohmann_json::nlohmann_json)
+target_compile_definitions(_aniclipart PRIVATE TORCH_EXTENSION_NAME=_aniclipart)
+set(pkg ${CMAKE_CURRENT_BINARY_DIR}/aniclipart)
+set_target_properties(_aniclipart PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${pkg})
+# The package's Python files next to the extension (copied at build time, so edits show up on rebuild).
+file(GLOB py_files CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/aniclipart/*.py)
+foreach(f ${py_files})
+  get_filename_component(n ${f} NAME)
+  add_custom_command(TARGET _aniclipart POST_BUILD COMMAND ${CMAKE_COMMAND} -E copy_if_different ${f} ${pkg}/${n})
+endforeach()
+add_custom_command(TARGET _aniclipart POST_BUILD
+  COMMAND ${CMAKE_COMMAND} -E make_directory ${CMAKE_CURRENT_BINARY_DIR}/shim/pydiffvg
+  COMMAND ${CMAKE_COMMAND} -E copy_if_different ${CMAKE_CURRENT_SOURCE_DIR}/pydiffvg/__init__.py
+          ${CMAKE_CURRENT_BINARY_DIR}/shim/pydiffvg/__init__.py)
+install(TARGETS _aniclipart LIBRARY DESTINATION aniclipart COMPONENT python)
