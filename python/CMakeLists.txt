@@ -35,3 +35,13 @@ add_custom_command(TARGET _aniclipart POST_BUILD
   COMMAND ${CMAKE_COMMAND} -E copy_if_different ${CMAKE_CURRENT_SOURCE_DIR}/pydiffvg/__init__.py
           ${CMAKE_CURRENT_BINARY_DIR}/shim/pydiffvg/__init__.py)
 install(TARGETS _aniclipart LIBRARY DESTINATION aniclipart COMPONENT python)
+
+# pytest (python3-pytest) over python/tests, against this build's module and CLI.
+if(ANICLIPART_BUILD_TESTS AND TARGET aniclipart)
+  add_test(NAME python_tests.pytest
+    COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/tests
+    WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+  set_tests_properties(python_tests.pytest PROPERTIES LABELS "python"
+    ENVIRONMENT "PYTHONPATH=${CMAKE_CURRENT_BINARY_DIR};ANICLIPART_CLI=$<TARGET_FILE:aniclipart>;ANICLIPART_SOURCE_DIR=${PROJECT_SOURCE_DIR};ANICLIPART_SHARED_DIR=${ANICLIPART_SHARED_DIR}"
+    TIMEOUT 600)
+endif()

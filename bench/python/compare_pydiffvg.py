@@ -269,11 +269,23 @@ def _worker(args):
     ours = args.worker == "ours"
     fast_ns = args.ours_samples if ours else args.time_samples
     for si, name in enumerate(args.scene_names):
+        if si < args.start:
+            continue
         key = "s%d" % si
         rec = {"name": name}
+        result["scenes"][key] = rec
+
+        def stage(st):
+            # Saved before each stage: if the process dies (a crash in native code), the parent knows
+            # where, keeps what was done and restarts the worker at the next scene.
+            rec["stage"] = st
+            _save(args.result, result, arrays)
+
         try:
+            stage("build")
             shapes, groups, params, info = build(name)
             rec.update(info)
+            stage("forward")
             with torch.no_grad():
                 img_fast = render(shapes, groups, fast_ns, 0)
             rec["output_shape"] = list(img_fast.shape)
@@ -283,13 +295,24 @@ def _worker(args):
             arrays[key + "_rgba_fast"] = a[:, :, :4].numpy().astype(np.float32)
             arrays[key + "_comp_fast"] = composite(a).numpy().astype(np.float32)
             if not ours:
+                stage("reference render")
                 t = time.perf_counter()
                 with torch.no_grad():
                     img_ref = render(shapes, groups, args.ref_samples, 0)
                 rec["ref_render_s"] = time.perf_counter() - t
                 arrays[key + "_rgba_ref"] = img_ref[:, :, :4].numpy().astype(np.float32)
                 arrays[key + "_comp_ref"] = composite(img_ref).numpy().astype(np.float32)
+            # forward timing
+            stage("forward timing")
+            shapes, groups, params, _ = build(name)
+
+            def fwd():
+                return render(shapes, groups, fast_ns, 0)
+
+            rec["fwd_s"], rec["fwd_runs"] = timeit(fwd, args.runs, args.warmup)
+            rec["samples_timed"] = fast_ns
             # gradients
+            stage("gradient (backward)")
             g0, loss0 = grads(args.ours_samples if ours else args.grad_samples, 0, name)
             rec["loss"] = loss0
             for k, v in g0.items():
@@ -298,15 +321,13 @@ def _worker(args):
                 else:
                     arrays[key + "_grad0_" + k] = v
             if not ours:
+                stage("gradient seed 1")
                 g1, _ = grads(args.grad_samples, 1, name)
                 for k, v in g1.items():
                     if not k.endswith("_none"):
                         arrays[key + "_grad1_" + k] = v
-            # timing
-            shapes, groups, params, _ = build(name)
-
-            def fwd():
-                return render(shapes, groups, fast_ns, 0)
+            # forward + backward timing
+            stage("forward+backward timing")
 
             def fwd_bwd():
                 for ts in params.values():
@@ -315,53 +336,84 @@ def _worker(args):
                 loss = (W * composite(render(shapes, groups, fast_ns, 0))).sum()
                 loss.backward()
 
-            rec["fwd_s"], rec["fwd_runs"] = timeit(fwd, args.runs, args.warmup)
             rec["fwdbwd_s"], rec["fwdbwd_runs"] = timeit(fwd_bwd, args.runs, args.warmup)
-            rec["samples_timed"] = fast_ns
+            rec["stage"] = "done"
         except Exception as e:  # noqa: BLE001
             import traceback
-            rec["error"] = "%s: %s" % (type(e).__name__, e)
+            rec["error"] = "%s in %s: %s" % (type(e).__name__, rec.get("stage"), e)
             rec["traceback"] = traceback.format_exc()[-3000:]
-        result["scenes"][key] = rec
         print("[%s] %-32s %s" % (args.worker, os.path.basename(name),
                                   rec.get("error") or "fwd %.1f ms, fwd+bwd %.1f ms" %
                                   (1e3 * rec["fwd_s"], 1e3 * rec["fwdbwd_s"])), file=sys.stderr, flush=True)
-        _save(args.result, result, arrays)  # after every scene: a later crash keeps what was done
+        _save(args.result, result, arrays)
     return 0
 
 
 def _save(path, result, arrays):
-    np.savez_compressed(path, _meta=np.array(json.dumps(result)), **arrays)
+    tmp = path + ".tmp.npz"
+    np.savez_compressed(tmp, _meta=np.array(json.dumps(result)), **arrays)
+    os.replace(tmp, path)
 
 
 # =============================================================================================== parent
 def _run_backend(backend, pythonpath, args, scene_names, work):
-    result_file = os.path.join(work, "%s.npz" % backend)
-    if os.path.exists(result_file):
-        os.remove(result_file)
+    """Runs the worker for `backend`; when it dies (e.g. a segfault in native code) the scene it was on
+    is marked with the stage it died in, and a fresh worker goes on from the next scene."""
     env = dict(os.environ)
     env["PYTHONPATH"] = pythonpath
     env.pop("PYTHONHOME", None)
-    cmd = [args.python, os.path.abspath(__file__), "--worker", backend, "--result", result_file,
-           "--size", str(args.size), "--ref-samples", str(args.ref_samples),
-           "--grad-samples", str(args.grad_samples), "--time-samples", str(args.time_samples),
-           "--ours-samples", str(args.ours_samples), "--runs", str(args.runs), "--warmup", str(args.warmup),
-           "--scene-names", json.dumps(scene_names)]
-    t = time.perf_counter()
-    try:
-        p = subprocess.run(cmd, env=env, timeout=args.timeout, cwd=work)
-        rc = p.returncode
-    except subprocess.TimeoutExpired:
-        rc = "timeout after %d s" % args.timeout
-    wall = time.perf_counter() - t
-    if not os.path.exists(result_file):
-        return {"available": False, "error": "worker exited %s without a result" % rc, "scenes": {}}, {}
-    z = np.load(result_file, allow_pickle=False)
-    meta = json.loads(str(z["_meta"]))
-    arrays = {k: z[k] for k in z.files if k != "_meta"}
-    if rc not in (0, 3):
-        meta["worker_rc"] = rc
-        meta.setdefault("error", "worker exited %s (results so far kept)" % rc)
+    meta, arrays = None, {}
+    start, part, wall = 0, 0, 0.0
+    while start < len(scene_names):
+        result_file = os.path.join(work, "%s.part%d.npz" % (backend, part))
+        log_file = os.path.join(work, "%s.part%d.log" % (backend, part))
+        if os.path.exists(result_file):
+            os.remove(result_file)
+        cmd = [args.python, "-X", "faulthandler", os.path.abspath(__file__), "--worker", backend,
+               "--result", result_file, "--start", str(start),
+               "--size", str(args.size), "--ref-samples", str(args.ref_samples),
+               "--grad-samples", str(args.grad_samples), "--time-samples", str(args.time_samples),
+               "--ours-samples", str(args.ours_samples), "--runs", str(args.runs), "--warmup", str(args.warmup),
+               "--scene-names", json.dumps(scene_names)]
+        t = time.perf_counter()
+        with open(log_file, "w") as log:
+            try:
+                rc = subprocess.run(cmd, env=env, timeout=args.timeout, cwd=work, stdout=log,
+                                    stderr=subprocess.STDOUT).returncode
+            except subprocess.TimeoutExpired:
+                rc = "timeout after %d s" % args.timeout
+        wall += time.perf_counter() - t
+        log_text = open(log_file, errors="replace").read()
+        sys.stderr.write(log_text)
+        if not os.path.exists(result_file):
+            err = "worker exited %s without a result" % rc
+            tail = [ln for ln in log_text.splitlines() if ln.strip()][-3:]
+            if meta is None:
+                return {"available": False, "error": err + (": " + " | ".join(tail) if tail else ""),
+                        "scenes": {}}, {}
+            break
+        z = np.load(result_file, allow_pickle=False)
+        m = json.loads(str(z["_meta"]))
+        arrays.update({k: z[k] for k in z.files if k != "_meta"})
+        if meta is None:
+            meta = m
+        else:
+            meta["scenes"].update(m["scenes"])
+        if not m.get("available"):
+            break
+        if rc == 0:
+            break
+        # died: mark the scene it was on and go on from the next one
+        done = [int(k[1:]) for k in m["scenes"]]
+        cur = max(done) if done else start
+        rec = meta["scenes"].setdefault("s%d" % cur, {"name": scene_names[cur]})
+        sig = ("signal %d" % -rc) if isinstance(rc, int) and rc < 0 else str(rc)
+        rec["error"] = "worker died (%s) during %s" % (sig, rec.get("stage", "?"))
+        fault = [ln.strip() for ln in log_text.splitlines() if "File " in ln][:3]
+        if fault:
+            rec["traceback"] = "\n".join(fault)
+        meta.setdefault("crashes", []).append(rec["error"] + " [%s]" % _scene_label(scene_names[cur]))
+        start, part = cur + 1, part + 1
     meta["wall_s"] = wall
     return meta, arrays
 
@@ -410,6 +462,7 @@ def main(argv=None):
     ap.add_argument("--worker", choices=["diffvg", "ours"], help=argparse.SUPPRESS)
     ap.add_argument("--result", help=argparse.SUPPRESS)
     ap.add_argument("--scene-names", help=argparse.SUPPRESS)
+    ap.add_argument("--start", type=int, default=0, help=argparse.SUPPRESS)
     args = ap.parse_args(argv)
 
     if args.worker:
@@ -447,23 +500,26 @@ def main(argv=None):
         d = dm["scenes"].get(key, {})
         o = om["scenes"].get(key, {})
         r = {"scene": _scene_label(name), "name": name, "diffvg": d, "ours": o}
-        ok_d, ok_o = d and "error" not in d, o and "error" not in o
-        if ok_d:
+        ok_d = key + "_comp_ref" in da
+        ok_o = key + "_comp_fast" in oa
+        if ok_d and key + "_comp_fast" in da:
             r["d_fast_vs_ref_mean"] = float(np.abs(da[key + "_comp_fast"] - da[key + "_comp_ref"]).mean() * 255)
+        if key + "_grad1_geom" in da:
             r["d_self_cos"] = {k: _cos(da.get(key + "_grad0_" + k), da.get(key + "_grad1_" + k))
                                for k in ("geom", "fill", "stroke")}
         if ok_d and ok_o:
             diff = np.abs(oa[key + "_comp_fast"] - da[key + "_comp_ref"]) * 255
             r["o_vs_ref_mean"], r["o_vs_ref_max"] = float(diff.mean()), float(diff.max())
             r["alpha_mean_diff"] = float(np.abs(oa[key + "_rgba_fast"][..., 3] - da[key + "_rgba_ref"][..., 3]).mean() * 255)
+            if d.get("param_sizes") != o.get("param_sizes"):
+                r["note"] = "scenes differ: DiffVG %s shapes, ours %s" % (d.get("shapes"), o.get("shapes"))
+        if key + "_grad0_geom" in oa and key + "_grad0_geom" in da:
             r["cos"] = {k: _cos(oa.get(key + "_grad0_" + k), da.get(key + "_grad0_" + k))
                         for k in ("geom", "fill", "stroke")}
             r["cos_mean01"] = {k: _cos(oa.get(key + "_grad0_" + k),
                                        (da[key + "_grad0_" + k] + da[key + "_grad1_" + k]) / 2
-                                       if key + "_grad0_" + k in da else None)
+                                       if key + "_grad1_" + k in da else None)
                                for k in ("geom", "fill", "stroke")}
-            if d.get("param_sizes") != o.get("param_sizes"):
-                r["note"] = "scenes differ: DiffVG %s shapes, ours %s" % (d.get("shapes"), o.get("shapes"))
         if args.save_png and ok_d:
             try:
                 _save_png(os.path.join(args.work_dir, "%s.png" % r["scene"]),
@@ -499,12 +555,18 @@ def _markdown(args, dm, om, rows, missing):
     L.append("%s, %s, %d CPU cores; %d×%d canvas = render size; composite over white `a*rgb + 1 - a`." %
              (time.strftime("%Y-%m-%d %H:%M"), platform.machine(), os.cpu_count() or 0, args.size, args.size))
     L.append("")
+    L.append("- load average (1/5/15 min) when the report was written: %.2f / %.2f / %.2f"
+             " (timings are wall clock: other load on the machine inflates them)" % os.getloadavg())
     L.append("- DiffVG: %s" % ("`%s`, torch %s (%s threads)" % (dm.get("module_file"), dm.get("torch"), dm.get("torch_threads"))
                                if dm.get("available") else "**not available** (%s)" % dm.get("error")))
     L.append("- ours: %s" % ("`%s`, torch %s (%s threads)" % (om.get("module_file"), om.get("torch"), om.get("torch_threads"))
                              if ours_ok else "**not available** (%s)" % om.get("error")))
     if ours_ok and om.get("error"):
         L.append("  - ours' worker: %s" % om["error"])
+    for c in om.get("crashes", []):
+        L.append("  - ours' worker crashed: %s" % c)
+    for c in dm.get("crashes", []):
+        L.append("  - DiffVG's worker crashed: %s" % c)
     if dm.get("available") and dm.get("error"):
         L.append("  - DiffVG's worker: %s" % dm["error"])
     L.append("- reference image: DiffVG %d×%d samples; DiffVG gradient %d×%d samples (seed 0; seed 1 for its noise floor);"
@@ -521,24 +583,20 @@ def _markdown(args, dm, om, rows, missing):
              " DiffVG-%d² vs its %d²: mean \\|Δ\\| /255 | cos ∇geom | cos ∇fill | cos ∇stroke | DiffVG self-cos ∇geom / ∇fill / ∇stroke |" %
              (args.ref_samples, args.time_samples, args.ref_samples))
     L.append("|---|---|---|---|---|---|---|---|---|---|")
-    na = "n/a" if ours_ok else "not available"
     for r in rows:
         d, o = r["diffvg"], r["ours"]
-        if d.get("error") or not d:
-            dtxt = "error: %s" % d.get("error", "no result")
-        else:
-            dtxt = None
+        na = "not available" if not ours_ok else ("ours error" if o.get("error") else "—")
         shapes = "%s/%s" % (d.get("shapes", "—"), o.get("shapes", "—") if ours_ok else "—")
         cos = r.get("cos", {})
         sc = r.get("d_self_cos", {})
         L.append("| %s | %s | %s | %s | %s | %s | %s | %s | %s | %s |" % (
             r["scene"] + (" (%s)" % r["note"] if r.get("note") else ""), shapes,
-            _f(r.get("o_vs_ref_mean"), "%.3f", na if not o.get("error") else "ours error"),
+            _f(r.get("o_vs_ref_mean"), "%.3f", na),
             _f(r.get("o_vs_ref_max"), "%.1f", na),
             _f(r.get("alpha_mean_diff"), "%.3f", na),
-            dtxt or _f(r.get("d_fast_vs_ref_mean"), "%.3f"),
-            _f(cos.get("geom"), "%.4f", na), _f(cos.get("fill"), "%.4f", na if r["scene"] != "stroke" else "—"),
-            _f(cos.get("stroke"), "%.4f", "—"),
+            _f(r.get("d_fast_vs_ref_mean"), "%.3f", "DiffVG error" if d.get("error") else "—"),
+            _f(cos.get("geom"), "%.4f", na), _f(cos.get("fill"), "%.4f", na if "cos" not in r else "—"),
+            _f(cos.get("stroke"), "%.4f", na if "cos" not in r else "—"),
             " / ".join(_f(sc.get(k), "%.4f") for k in ("geom", "fill", "stroke"))))
     errs = [(r["scene"], who, r[who]["error"]) for r in rows for who in ("diffvg", "ours") if r[who].get("error")]
     if errs:
@@ -554,6 +612,7 @@ def _markdown(args, dm, om, rows, missing):
     L.append("|---|---|---|---|---|---|---|---|")
     for r in rows:
         d, o = r["diffvg"], r["ours"]
+        na = "not available" if not ours_ok else ("ours error" if o.get("error") else "—")
         dfw, dfb = d.get("fwd_s"), d.get("fwdbwd_s")
         ofw, ofb = o.get("fwd_s"), o.get("fwdbwd_s")
         ms = lambda x: None if x is None else 1e3 * x  # noqa: E731

@@ -239,6 +239,8 @@ void bind_scene_and_raster(py::module_& m) {
      "Differentiable rasterization: points [F, N, 2] (or [N, 2]) output px, colors [L, 4] straight RGBA; both "
      "float32 or both float64, CPU (or CUDA when built with its kernels) → [F, H, W, 4] (or [H, W, 4]) "
      "premultiplied RGBA. Gradients reach points and colors (exact box-filter coverage).");
+  m.def("_data_ptr", [](const at::Tensor& t) { return reinterpret_cast<uintptr_t>(t.data_ptr()); }, py::arg("tensor"),
+        "the address of a tensor's data as the C++ side sees it (tests: tensors cross without copies)");
   m.def("has_cuda_kernels", &raster::has_cuda_kernels, "whether this build has the rasterizer's CUDA kernels");
   m.def("write_png", [](const std::string& path, const at::Tensor& rgba8) {
     ANICLIPART_CHECK(rgba8.dim() == 3 && rgba8.size(2) == 4 && rgba8.scalar_type() == at::kByte,

@@ -127,16 +127,22 @@ void check_inputs(const RasterLayout& layout, const at::Tensor& points, const at
                    points.device());
 }
 
+// A copy of the layout owned by the autograd graph (a capsule in the context's saved data), so that
+// the backward never depends on the caller keeping its layout alive (Python callers build layouts as
+// temporaries).
+struct LayoutHolder : torch::CustomClassHolder {
+  explicit LayoutHolder(const RasterLayout& l) : layout(l) {}
+  RasterLayout layout;
+};
+
 class RasterizeFunction : public torch::autograd::Function<RasterizeFunction> {
  public:
-  static at::Tensor forward(torch::autograd::AutogradContext* ctx, const RasterLayout* layout, at::Tensor points,
-                            at::Tensor colors) {
+  // The forward computation: [F, H, W, 4] premultiplied.
+  static at::Tensor run_forward(const RasterLayout* layout, at::Tensor points, at::Tensor colors) {
     points = points.contiguous();
     colors = colors.contiguous();
     const int64_t F = points.size(0);
     at::Tensor out = at::empty({F, layout->height, layout->width, 4}, points.options());
-    ctx->saved_data["layout"] = reinterpret_cast<int64_t>(layout);
-    ctx->save_for_backward({points, colors});
 #ifdef ANICLIPART_WITH_CUDA
     if (points.is_cuda()) {
       const c10::cuda::CUDAGuard guard(points.device());
@@ -159,9 +165,19 @@ class RasterizeFunction : public torch::autograd::Function<RasterizeFunction> {
     return out;
   }
 
+  static at::Tensor forward(torch::autograd::AutogradContext* ctx, const RasterLayout* layout, at::Tensor points,
+                            at::Tensor colors) {
+    ctx->saved_data["layout"] = c10::IValue::make_capsule(c10::make_intrusive<LayoutHolder>(*layout));
+    points = points.contiguous();
+    colors = colors.contiguous();
+    ctx->save_for_backward({points, colors});
+    return run_forward(layout, points, colors);
+  }
+
   static torch::autograd::variable_list backward(torch::autograd::AutogradContext* ctx,
                                                  torch::autograd::variable_list grads) {
-    const auto* layout = reinterpret_cast<const RasterLayout*>(ctx->saved_data["layout"].toInt());
+    const c10::intrusive_ptr<torch::CustomClassHolder> capsule = ctx->saved_data["layout"].toCapsule();
+    const RasterLayout* layout = &static_cast<const LayoutHolder*>(capsule.get())->layout;
     const auto saved = ctx->get_saved_variables();
     const at::Tensor& points = saved[0];
     const at::Tensor& colors = saved[1];
@@ -209,8 +225,10 @@ bool has_cuda_kernels() {
 
 at::Tensor rasterize(const RasterLayout& layout, const at::Tensor& points, const at::Tensor& colors) {
   check_inputs(layout, points, colors);
-  // The layout must outlive the backward pass; autograd keeps only a pointer to it.
-  return RasterizeFunction::apply(&layout, points, colors);
+  // Without autograd there is no graph to keep the layout for: no copy.
+  if (!torch::autograd::GradMode::is_enabled() || !(points.requires_grad() || colors.requires_grad()))
+    return RasterizeFunction::run_forward(&layout, points, colors);
+  return RasterizeFunction::apply(&layout, points, colors);  // the graph keeps a copy of the layout
 }
 
 }  // namespace aniclipart::raster
