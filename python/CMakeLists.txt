@@ -34,7 +34,18 @@ add_custom_command(TARGET _aniclipart POST_BUILD
   COMMAND ${CMAKE_COMMAND} -E make_directory ${CMAKE_CURRENT_BINARY_DIR}/shim/pydiffvg
   COMMAND ${CMAKE_COMMAND} -E copy_if_different ${CMAKE_CURRENT_SOURCE_DIR}/pydiffvg/__init__.py
           ${CMAKE_CURRENT_BINARY_DIR}/shim/pydiffvg/__init__.py)
-install(TARGETS _aniclipart LIBRARY DESTINATION aniclipart COMPONENT python)
+# `cmake --install <build> --component python` (scripts/install-python.sh): into the interpreter's own
+# site-packages (/usr/local/lib/python3.11/dist-packages for Debian's /usr/bin/python3; no pip, so no
+# PEP 668 override). The top-level `pydiffvg` shim only with -DANICLIPART_INSTALL_PYDIFFVG_SHIM=ON.
+execute_process(COMMAND ${Python3_EXECUTABLE} -c "import sysconfig; print(sysconfig.get_path('platlib'))"
+                OUTPUT_VARIABLE _site OUTPUT_STRIP_TRAILING_WHITESPACE)
+set(ANICLIPART_PYTHON_SITE "${_site}" CACHE PATH "where `cmake --install --component python` puts the module")
+option(ANICLIPART_INSTALL_PYDIFFVG_SHIM "also install the top-level `pydiffvg` package (aniclipart.pydiffvg)" OFF)
+install(TARGETS _aniclipart LIBRARY DESTINATION ${ANICLIPART_PYTHON_SITE}/aniclipart COMPONENT python)
+install(FILES ${py_files} DESTINATION ${ANICLIPART_PYTHON_SITE}/aniclipart COMPONENT python)
+if(ANICLIPART_INSTALL_PYDIFFVG_SHIM)
+  install(FILES pydiffvg/__init__.py DESTINATION ${ANICLIPART_PYTHON_SITE}/pydiffvg COMPONENT python)
+endif()
 
 # pytest (python3-pytest) over python/tests, against this build's module and CLI.
 if(ANICLIPART_BUILD_TESTS AND TARGET aniclipart)
