@@ -1,4 +1,5 @@
 """aniclipart.pydiffvg: DiffVG's API and conventions on aniclipart's rasterizer."""
+import os
 import subprocess
 import sys
 
@@ -173,3 +174,18 @@ def test_top_level_pydiffvg_shim():
     env = dict(os.environ, PYTHONPATH=os.pathsep.join([shim, os.path.dirname(os.path.dirname(ac.__file__))]))
     out = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True)
     assert out.stdout.strip() == "ok", out.stderr
+
+
+def test_the_examples_run(dancer, tiny_model, tmp_path):
+    import pathlib
+    ex = pathlib.Path(dancer).parents[1] / "python"
+    env = dict(os.environ, PYTHONPATH=os.path.dirname(os.path.dirname(ac.__file__)))
+    runs = [[str(ex / "optimize_shape.py"), "--steps", "40", "--out", str(tmp_path / "opt")],
+            [str(ex / "rig_and_pose.py"), "--out", str(tmp_path / "pose")],
+            [str(ex / "animate_tiny.py"), "--model", tiny_model, "--steps", "2", "--out", str(tmp_path / "anim")],
+            [str(ex / "aniclipart_rendering_excerpt.py"), "--steps", "3"]]
+    for argv in runs:
+        out = subprocess.run([sys.executable] + argv, env=env, capture_output=True, text=True, cwd=tmp_path)
+        assert out.returncode == 0, (argv, out.stdout[-2000:], out.stderr[-2000:])
+    assert (tmp_path / "opt" / "final.png").exists() and (tmp_path / "pose" / "posed.svg").exists()
+    assert (tmp_path / "anim" / "animation.html").exists()
