@@ -1,8 +1,8 @@
 # One folder and one library target per module (docs/architecture.md). Modules that need Debian-only
 # dependencies are skipped with ANICLIPART_TORCH_ONLY.
 set(ANICLIPART_TORCH_MODULES core raster motion deform models guidance)
-set(ANICLIPART_FULL_MODULES imageio svg rig video vector_anim anim animate eval studio)
-foreach(m core imageio svg raster models rig motion deform guidance video vector_anim anim eval animate studio)
+set(ANICLIPART_FULL_MODULES imageio svg rig video vector_anim anim animate eval studio batch)
+foreach(m core imageio svg raster models rig motion deform guidance video vector_anim anim eval animate studio batch)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${m}/CMakeLists.txt)
     list(FIND ANICLIPART_FULL_MODULES ${m} _full)
     set(_wanted ON)

@@ -9,20 +9,12 @@
 #include "aniclipart/animate/animate_options.h"
 #include "aniclipart/animate/run.h"
 #include "aniclipart/core/error.h"
+#include "animate_args.h"
 #include "commands.h"
 
 namespace aniclipart::cli {
 
 namespace {
-
-struct AnimateArgs {
-  animate::AnimateOptions o;
-  std::string output, resume, trajectory = "bezier:3", loss = "video-sds", formats = "gif,mp4,svg,lottie,html";
-  std::string t_range = "50,948";
-  int64_t stop_after = -1;
-  bool no_mlp = false, no_augment = false, no_skeleton = false, no_pin_start = false, no_normalize_input = false;
-  bool no_subdivide = false, quiet = false;
-};
 
 std::vector<std::string> split_list(const std::string& s) {
   std::vector<std::string> out;
@@ -49,6 +41,12 @@ void run_animate(AnimateArgs& a, CLI::App* cmd) {
   }
   if (a.o.input.empty()) throw usage_error("animate: the input SVG is required (or --resume OUT)");
   if (a.output.empty()) throw usage_error("animate: -o/--output OUT_DIR is required");
+  animate::start_run(finish_animate_options(a, cmd), a.output, control);
+}
+
+}  // namespace
+
+animate::AnimateOptions finish_animate_options(AnimateArgs& a, CLI::App* cmd) {
   animate::AnimateOptions& o = a.o;
   animate::parse_trajectory_spec(a.trajectory, o);
   o.loss = animate::parse_loss(a.loss);
@@ -73,16 +71,12 @@ void run_animate(AnimateArgs& a, CLI::App* cmd) {
   o.pin_start = !a.no_pin_start;
   o.normalize_input = !a.no_normalize_input;
   o.rig.subdivide = !a.no_subdivide;
-  animate::start_run(o, a.output, control);
+  return o;
 }
 
-}  // namespace
-
-void add_animate_command(CLI::App& app) {
-  auto a = std::make_shared<AnimateArgs>();
-  animate::AnimateOptions& o = a->o;
-  CLI::App* cmd = app.add_subcommand(
-      "animate", "animate a clipart from a text prompt (video score distillation; writes a run folder with anim.json)");
+void add_animate_options(CLI::App* cmd, AnimateArgs& args) {
+  AnimateArgs* a = &args;
+  animate::AnimateOptions& o = args.o;
   cmd->add_option("input", o.input, "input SVG");
   cmd->add_option("--prompt", o.prompt, "text describing the motion (required)");
   cmd->add_option("--negative-prompt", o.negative_prompt, "unconditional prompt (official: empty)");
@@ -155,6 +149,13 @@ void add_animate_command(CLI::App& app) {
   cmd->add_option("--dtype", o.dtype, "model dtype: auto | float32 | float16 | bfloat16");
   cmd->add_option("--formats", a->formats, "final outputs, comma-separated: gif, mp4, webp, png (frames), sprite, svg, svg-frames, lottie (JSON), dotlottie, html");
   cmd->add_flag("-q,--quiet", a->quiet, "no progress bar");
+}
+
+void add_animate_command(CLI::App& app) {
+  auto a = std::make_shared<AnimateArgs>();
+  CLI::App* cmd = app.add_subcommand(
+      "animate", "animate a clipart from a text prompt (video score distillation; writes a run folder with anim.json)");
+  add_animate_options(cmd, *a);
   cmd->callback([a, cmd] { run_animate(*a, cmd); });
 }
 

@@ -8,7 +8,9 @@
 #include <cstdlib>
 #include <cstdio>
 #include <filesystem>
+#include <map>
 #include <memory>
+#include <optional>
 
 #include "aniclipart/anim/export_animation.h"
 #include "aniclipart/anim/rigged.h"
@@ -243,7 +245,24 @@ at::ScalarType run_dtype(const AnimateOptions& o) {
   return d == "float16" ? at::kHalf : d == "bfloat16" ? at::kBFloat16 : at::kFloat;
 }
 
-GuidanceFn default_guidance(const AnimateOptions& o) {
+}  // namespace
+
+// Loaded pipelines, keyed by what loading depends on (kind, folder, variant, device, dtype).
+struct GuidanceCache::Impl {
+  std::map<std::string, std::shared_ptr<models::TextToVideoPipeline>> t2v;
+  std::map<std::string, std::shared_ptr<models::TextToImagePipeline>> t2i;
+};
+
+GuidanceCache::GuidanceCache() : impl_(std::make_unique<Impl>()) {}
+GuidanceCache::~GuidanceCache() = default;
+
+namespace {
+
+std::string model_key(const std::string& dir, const AnimateOptions& o) {
+  return str_cat(dir, "|", o.variant, "|", o.device, "|", effective_dtype(o));
+}
+
+GuidanceFn make_guidance(const AnimateOptions& o, GuidanceCache::Impl* cache) {
   models::ModelOptions mo;
   mo.device = run_device(o);
   mo.dtype = run_dtype(o);
@@ -262,15 +281,21 @@ GuidanceFn default_guidance(const AnimateOptions& o) {
     };
   }
   if (o.loss == LossKind::ImageSDS) {
-    models::TextToImagePipeline pipe =
-        models::TextToImagePipeline::load(require_image_model(o.image_model), mo, o.variant);
+    const std::string dir = require_image_model(o.image_model);
+    std::shared_ptr<models::TextToImagePipeline> loaded;
+    if (cache) loaded = cache->t2i[model_key(dir, o)];
+    if (!loaded) {
+      loaded = std::make_shared<models::TextToImagePipeline>(models::TextToImagePipeline::load(dir, mo, o.variant));
+      if (cache) cache->t2i[model_key(dir, o)] = loaded;
+    }
+    models::TextToImagePipeline pipe = *loaded;  // shares the weights
     guidance::ImageSDSOptions io;
     io.guidance_scale = o.guidance_scale;
     io.t_min = o.t_min;
     io.t_max = o.t_max;
     io.image_size = o.image_sds_size;
     io.augment = o.augment;
-    auto sds = std::make_shared<guidance::ImageSDS>(std::move(pipe), o.prompt, io, o.negative_prompt, true);
+    auto sds = std::make_shared<guidance::ImageSDS>(std::move(pipe), o.prompt, io, o.negative_prompt, cache == nullptr);
     // "poses": the first frame of each unique pose. The loop schedule repeats every pose over several
     // frames; for a per-image loss the copies are the same image, so they would only add noise draws
     // (and cost) while their gradients reach the same pose. "all": every frame, as the video loss sees them.
@@ -293,14 +318,21 @@ GuidanceFn default_guidance(const AnimateOptions& o) {
     };
   }
   const std::string dir = require_t2v_model(o.model);
-  models::TextToVideoPipeline pipe = models::TextToVideoPipeline::load(dir, mo, o.variant);
+  std::shared_ptr<models::TextToVideoPipeline> loaded;
+  if (cache) loaded = cache->t2v[model_key(dir, o)];
+  if (!loaded) {
+    loaded = std::make_shared<models::TextToVideoPipeline>(models::TextToVideoPipeline::load(dir, mo, o.variant));
+    if (cache) cache->t2v[model_key(dir, o)] = loaded;
+  }
+  models::TextToVideoPipeline pipe = *loaded;  // shares the weights (module holders)
   guidance::SDSOptions so;
   so.guidance_scale = o.guidance_scale;
   so.t_min = o.t_min;
   so.t_max = o.t_max;
   so.augment = o.augment;
   so.same_noise_for_frames = o.same_noise_for_frames;
-  auto sds = std::make_shared<guidance::VideoSDS>(std::move(pipe), o.prompt, so, o.negative_prompt, true);
+  // With a cache the text encoder stays loaded for the next run's prompt.
+  auto sds = std::make_shared<guidance::VideoSDS>(std::move(pipe), o.prompt, so, o.negative_prompt, cache == nullptr);
   return [sds](const at::Tensor& frames, at::Generator gen) {
     const guidance::SDSStep s = sds->step(frames, gen);
     GuidanceTerms t;
@@ -375,8 +407,11 @@ RunResult optimise_folder(const fs::path& dir, const RunControl& control) {
     write_exports(a, dir, o.formats, &res.outputs);
   };
   if (opt.next_step() < o.steps && (control.stop_after < 0 || opt.next_step() < control.stop_after)) {
-    GuidanceFn guidance = control.guidance_factory ? control.guidance_factory(o) : default_guidance(o);
-    InterruptGuard guard;
+    GuidanceFn guidance = control.guidance_factory ? control.guidance_factory(o)
+                          : control.models        ? control.models->make(o)
+                                                  : make_guidance(o, nullptr);
+    std::optional<InterruptGuard> guard;
+    if (control.handle_signals) guard.emplace();
     std::unique_ptr<core::Progress> bar;
     if (control.progress) {
       if (opt.next_step() > 0) say(str_cat("resuming at step ", opt.next_step(), " of ", o.steps));
@@ -426,6 +461,8 @@ RunResult optimise_folder(const fs::path& dir, const RunControl& control) {
 }
 
 }  // namespace
+
+GuidanceFn GuidanceCache::make(const AnimateOptions& options) { return make_guidance(options, impl_.get()); }
 
 RunResult start_run(const AnimateOptions& options, const std::string& out_dir, const RunControl& control) {
   validate_options(options);

@@ -101,23 +101,30 @@ std::vector<svg::Vec2> points_of(const json& a, const char* what) {
   return out;
 }
 
+// Messages name workspace files relative to the workspace (the page need not see the server's paths).
+std::string relative_to(const std::string& root, std::string message) {
+  const std::string prefix = root + "/";
+  for (size_t at; (at = message.find(prefix)) != std::string::npos;) message.erase(at, prefix.size());
+  return message;
+}
+
 // Runs `fn` and turns every failure into a JSON error: the server survives any request.
 template <typename Fn>
-void guarded(httplib::Response& res, Fn&& fn) {
+void guarded(const std::string& root, httplib::Response& res, Fn&& fn) {
   try {
     fn();
   } catch (const HttpError& e) {
-    send_error(res, e.status, e.what());
+    send_error(res, e.status, relative_to(root, e.what()));
   } catch (const NotFound& e) {
-    send_error(res, 404, e.what());
+    send_error(res, 404, relative_to(root, e.what()));
   } catch (const ModelMissing& e) {
     send_error(res, 409, e.what());
   } catch (const Error& e) {
-    send_error(res, e.kind() == ErrorKind::Internal ? 500 : 400, e.what());
+    send_error(res, e.kind() == ErrorKind::Internal ? 500 : 400, relative_to(root, e.what()));
   } catch (const json::exception& e) {
     send_error(res, 400, std::string("bad JSON value: ") + e.what());
   } catch (const std::exception& e) {
-    send_error(res, 500, std::string("internal error: ") + e.what());
+    send_error(res, 500, relative_to(root, std::string("internal error: ") + e.what()));
   }
 }
 
@@ -187,7 +194,7 @@ void StudioServer::Impl::routes() {
 
   // ---- status
   http.Get("/api/status", [this](const httplib::Request&, httplib::Response& res) {
-    guarded(res, [&] {
+    guarded(workspace.root().string(), res, [&] {
       send_json(res, {{"version", "aniclipart studio 1"}, {"workspace", workspace.root().string()},
                       {"model", runs.model_status()}});
     });
@@ -195,13 +202,13 @@ void StudioServer::Impl::routes() {
 
   // ---- projects
   http.Post("/api/projects", [this](const httplib::Request& req, httplib::Response& res) {
-    guarded(res, [&] {
+    guarded(workspace.root().string(), res, [&] {
       const std::string name = req.has_param("name") ? req.get_param_value("name") : "clipart";
       send_json(res, projects.create(req.body, name), 201);
     });
   });
   http.Post("/api/projects/example", [this](const httplib::Request&, httplib::Response& res) {
-    guarded(res, [&] {
+    guarded(workspace.root().string(), res, [&] {
       const auto& a = detail::embedded_assets();
       auto it = a.find("dancer.svg");
       if (it == a.end()) throw HttpError(500, "the example was not built into this binary");
@@ -209,20 +216,20 @@ void StudioServer::Impl::routes() {
     });
   });
   http.Get("/api/projects", [this](const httplib::Request&, httplib::Response& res) {
-    guarded(res, [&] { send_json(res, projects.list()); });
+    guarded(workspace.root().string(), res, [&] { send_json(res, projects.list()); });
   });
   http.Get(R"(/api/projects/([^/]+))", [this](const httplib::Request& req, httplib::Response& res) {
-    guarded(res, [&] { send_json(res, projects.view(req.matches[1].str())); });
+    guarded(workspace.root().string(), res, [&] { send_json(res, projects.view(req.matches[1].str())); });
   });
   http.Get(R"(/api/projects/([^/]+)/source)", [this](const httplib::Request& req, httplib::Response& res) {
-    guarded(res, [&] {
+    guarded(workspace.root().string(), res, [&] {
       std::string type;
       std::string bytes = projects.source(req.matches[1].str(), type);
       res.set_content(std::move(bytes), type);
     });
   });
   http.Post(R"(/api/projects/([^/]+)/rig)", [this](const httplib::Request& req, httplib::Response& res) {
-    guarded(res, [&] {
+    guarded(workspace.root().string(), res, [&] {
       const std::string id = req.matches[1].str();
       const json b = body_json(req);
       RigSettings s;
@@ -254,17 +261,17 @@ void StudioServer::Impl::routes() {
     });
   });
   http.Get(R"(/api/projects/([^/]+)/rig\.json)", [this](const httplib::Request& req, httplib::Response& res) {
-    guarded(res, [&] {
+    guarded(workspace.root().string(), res, [&] {
       const std::string id = req.matches[1].str();
       res.set_content(projects.rig_json(id), "application/json");
       res.set_header("Content-Disposition", "attachment; filename=\"" + id + "_rig.json\"");
     });
   });
   http.Put(R"(/api/projects/([^/]+)/rig\.json)", [this](const httplib::Request& req, httplib::Response& res) {
-    guarded(res, [&] { send_json(res, projects.put_rig_json(req.matches[1].str(), req.body)); });
+    guarded(workspace.root().string(), res, [&] { send_json(res, projects.put_rig_json(req.matches[1].str(), req.body)); });
   });
   http.Post(R"(/api/projects/([^/]+)/pose)", [this](const httplib::Request& req, httplib::Response& res) {
-    guarded(res, [&] {
+    guarded(workspace.root().string(), res, [&] {
       const json b = body_json(req);
       if (!b.contains("keypoints")) throw HttpError(400, "pose needs keypoints: [[x, y], …], one per rig keypoint");
       send_json(res, projects.pose(req.matches[1].str(), points_of(b.at("keypoints"), "keypoints"),
@@ -274,22 +281,22 @@ void StudioServer::Impl::routes() {
 
   // ---- runs
   http.Post("/api/runs", [this](const httplib::Request& req, httplib::Response& res) {
-    guarded(res, [&] { send_json(res, runs.start(body_json(req)), 202); });
+    guarded(workspace.root().string(), res, [&] { send_json(res, runs.start(body_json(req)), 202); });
   });
   http.Get("/api/runs", [this](const httplib::Request&, httplib::Response& res) {
-    guarded(res, [&] { send_json(res, runs.list()); });
+    guarded(workspace.root().string(), res, [&] { send_json(res, runs.list()); });
   });
   http.Get(R"(/api/runs/([^/]+))", [this](const httplib::Request& req, httplib::Response& res) {
-    guarded(res, [&] { send_json(res, runs.view(req.matches[1].str())); });
+    guarded(workspace.root().string(), res, [&] { send_json(res, runs.view(req.matches[1].str())); });
   });
   http.Post(R"(/api/runs/([^/]+)/stop)", [this](const httplib::Request& req, httplib::Response& res) {
-    guarded(res, [&] { send_json(res, runs.stop(req.matches[1].str())); });
+    guarded(workspace.root().string(), res, [&] { send_json(res, runs.stop(req.matches[1].str())); });
   });
   http.Post(R"(/api/runs/([^/]+)/resume)", [this](const httplib::Request& req, httplib::Response& res) {
-    guarded(res, [&] { send_json(res, runs.resume(req.matches[1].str())); });
+    guarded(workspace.root().string(), res, [&] { send_json(res, runs.resume(req.matches[1].str())); });
   });
   http.Get(R"(/api/runs/([^/]+)/preview\.gif)", [this](const httplib::Request& req, httplib::Response& res) {
-    guarded(res, [&] {
+    guarded(workspace.root().string(), res, [&] {
       const std::string p = runs.preview_path(req.matches[1].str());
       if (p.empty()) throw HttpError(404, "no preview yet");
       res.set_header("Cache-Control", "no-store");
@@ -297,10 +304,10 @@ void StudioServer::Impl::routes() {
     });
   });
   http.Get(R"(/api/runs/([^/]+)/anim\.json)", [this](const httplib::Request& req, httplib::Response& res) {
-    guarded(res, [&] { res.set_content(core::read_file(runs.anim_path(req.matches[1].str())), "application/json"); });
+    guarded(workspace.root().string(), res, [&] { res.set_content(core::read_file(runs.anim_path(req.matches[1].str())), "application/json"); });
   });
   http.Get(R"(/api/runs/([^/]+)/export/([a-z0-9-]+))", [this](const httplib::Request& req, httplib::Response& res) {
-    guarded(res, [&] {
+    guarded(workspace.root().string(), res, [&] {
       const RunManager::Export e = runs.exported(req.matches[1].str(), req.matches[2].str());
       // The HTML player is shown inline (an <iframe> plays it); everything else downloads.
       const bool inline_html = req.matches[2].str() == "html" && !req.has_param("download");
@@ -310,14 +317,21 @@ void StudioServer::Impl::routes() {
   });
   http.Get("/api/events", [this](const httplib::Request&, httplib::Response& res) {
     res.set_header("Cache-Control", "no-store");
-    auto last = std::make_shared<uint64_t>(0);
-    res.set_chunked_content_provider("text/event-stream", [this, last](size_t, httplib::DataSink& sink) {
+    struct Stream {
+      uint64_t last = 0;
+      bool first = true;
+    };
+    auto state = std::make_shared<Stream>();
+    res.set_chunked_content_provider("text/event-stream", [this, state](size_t, httplib::DataSink& sink) {
       if (runs.shutting_down()) {
         sink.done();
         return false;
       }
       std::string out;
-      *last = runs.wait_events(*last, out, std::chrono::milliseconds(*last == 0 ? 0 : 3000));
+      // The first chunk at once (every run's state, or nothing yet); then wait up to 3 s for news.
+      state->last = runs.wait_events(state->last, out, std::chrono::milliseconds(state->first ? 0 : 3000));
+      if (state->first) out += ": connected\n\n";
+      state->first = false;
       if (out.empty()) out = ": keepalive\n\n";
       if (!sink.is_writable() || !sink.write(out.data(), out.size())) return false;
       return true;

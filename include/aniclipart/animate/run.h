@@ -5,6 +5,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -14,13 +15,34 @@
 namespace aniclipart::animate {
 
 /// How a run is driven (not part of the configuration: a resumed run may stop elsewhere).
+/// Guidance models loaded once and reused by every run that asks for the same model, variant, device and
+/// dtype (a batch of runs in one process: the weights are read once; each run embeds its own prompt).
+class GuidanceCache {
+ public:
+  GuidanceCache();
+  ~GuidanceCache();
+  GuidanceCache(const GuidanceCache&) = delete;
+  GuidanceCache& operator=(const GuidanceCache&) = delete;
+  /// The guidance loss of `options` (video SDS, image SDS or X-CLIP), loading its model the first time.
+  GuidanceFn make(const AnimateOptions& options);
+  struct Impl;
+
+ private:
+  std::unique_ptr<Impl> impl_;
+};
+
 struct RunControl {
   int64_t stop_after = -1;  ///< stop cleanly once this many steps are done (a resumable checkpoint); < 0: run to the end
   bool progress = true;     ///< progress bar and messages on stderr
   /// Replaces the guidance built from options.model (tests with a stand-in loss). Called once per run.
   std::function<GuidanceFn(const AnimateOptions&)> guidance_factory;
+  /// Loaded models to reuse across runs (null: the run loads its own). Ignored with guidance_factory.
+  GuidanceCache* models = nullptr;
   /// Called after every step (tests, benchmarks, the studio's progress).
   std::function<void(const StepReport&, const AnimationOptimizer&)> on_step;
+  /// Whether the run installs its own SIGINT/SIGTERM handlers (the first signal stops it resumably). A host
+  /// with its own signal handling (the studio server) turns this off and uses should_stop.
+  bool handle_signals = true;
   /// Polled after every step: true stops the run as Ctrl-C does (checkpoint and anim.json written,
   /// RunResult::interrupted set), so it can be resumed (the studio's Stop button).
   std::function<bool()> should_stop;

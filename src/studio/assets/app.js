@@ -23,7 +23,7 @@
 //                    #result-detail[data-id]: #downloads a.download[data-format=F][download] for every
 //                    format (class "disabled" for the vector formats of a PNG run); #player (iframe,
 //                    left column; data-src = the export/html URL it plays, data-loaded = "1" once shown),
-//                    #player-gif (a PNG run's GIF, shown instead of the vector player)
+//                    #player-gif (a PNG run's GIF, shown instead of the vector player), #downloads-note
 
 const SVGNS = 'http://www.w3.org/2000/svg';
 const CANVAS = 256;
@@ -1151,7 +1151,22 @@ async function loadStatus() {
   const ok = !s.model || s.model.ok !== false;
   const notice = $('#model-notice');
   if (!ok) {
-    notice.textContent = `Animation is unavailable: ${s.model.message || 'no model'} (rigging and posing still work).`;
+    // the first line says what is wrong; the rest (where it looked, how to get the weights) folds away
+    const msg = (s.model.message || 'no text-to-video model').trim();
+    const [first, ...rest] = msg.split('\n');
+    notice.textContent = '';
+    const head = document.createElement('div');
+    head.textContent = `Animation is unavailable: ${first} Opening, rigging and posing still work.`;
+    notice.append(head);
+    if (rest.length) {
+      const d = document.createElement('details');
+      const sum = document.createElement('summary');
+      sum.textContent = 'Where it looked and how to get the weights';
+      const pre = document.createElement('pre');
+      pre.textContent = rest.join('\n');
+      d.append(sum, pre);
+      notice.append(d);
+    }
     notice.hidden = false;
   } else {
     notice.hidden = true;
