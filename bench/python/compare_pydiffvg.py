@@ -326,6 +326,35 @@ def _worker(args):
                 for k, v in g1.items():
                     if not k.endswith("_none"):
                         arrays[key + "_grad1_" + k] = v
+            # finite differences of the same loss on a fixed subset of geometry coordinates
+            if args.fd > 0:
+                stage("finite differences")
+                fd_ns = args.ours_samples if ours else args.fd_samples
+                fd_h = args.fd_h_ours if ours else args.fd_h_diffvg
+                shapes_fd, groups_fd, params_fd, _ = build(name)
+                flat = [(t, i) for t in params_fd["geom"] for i in range(t.numel())]
+                if flat:
+                    idx = np.sort(np.random.RandomState(7).choice(len(flat), min(args.fd, len(flat)), replace=False))
+
+                    def loss_fd():
+                        with torch.no_grad():
+                            return float((W * composite(render(shapes_fd, groups_fd, fd_ns, 0))).sum())
+
+                    fd = []
+                    with torch.no_grad():
+                        for j in idx:
+                            t, i = flat[j]
+                            v = t.view(-1)
+                            old = float(v[i])
+                            v[i] = old + fd_h
+                            lp = loss_fd()
+                            v[i] = old - fd_h
+                            lm = loss_fd()
+                            v[i] = old
+                            fd.append((lp - lm) / (2 * fd_h))
+                    arrays[key + "_fd_idx"] = idx.astype(np.int64)
+                    arrays[key + "_fd"] = np.array(fd, dtype=np.float64)
+                    rec["fd"] = {"samples": fd_ns, "h": fd_h, "n": int(len(idx))}
             # forward + backward timing
             stage("forward+backward timing")
 
@@ -374,6 +403,8 @@ def _run_backend(backend, pythonpath, args, scene_names, work):
                "--size", str(args.size), "--ref-samples", str(args.ref_samples),
                "--grad-samples", str(args.grad_samples), "--time-samples", str(args.time_samples),
                "--ours-samples", str(args.ours_samples), "--runs", str(args.runs), "--warmup", str(args.warmup),
+               "--fd", str(args.fd), "--fd-samples", str(args.fd_samples), "--fd-h-diffvg", str(args.fd_h_diffvg),
+               "--fd-h-ours", str(args.fd_h_ours),
                "--scene-names", json.dumps(scene_names)]
         t = time.perf_counter()
         with open(log_file, "w") as log:
@@ -451,6 +482,11 @@ def main(argv=None):
     ap.add_argument("--grad-samples", type=int, default=4, help="DiffVG samples per axis for its gradient")
     ap.add_argument("--time-samples", type=int, default=2, help="DiffVG samples per axis for timing")
     ap.add_argument("--ours-samples", type=int, default=2, help="samples per axis passed to ours")
+    ap.add_argument("--fd", type=int, default=8,
+                    help="geometry coordinates per scene checked by central finite differences (0: off)")
+    ap.add_argument("--fd-samples", type=int, default=4, help="DiffVG samples per axis for finite differences")
+    ap.add_argument("--fd-h-diffvg", type=float, default=0.5, help="FD step for DiffVG, px (sampled coverage)")
+    ap.add_argument("--fd-h-ours", type=float, default=0.05, help="FD step for ours, px (exact coverage)")
     ap.add_argument("--runs", type=int, default=10)
     ap.add_argument("--warmup", type=int, default=2)
     ap.add_argument("--timeout", type=int, default=3600, help="per-backend subprocess timeout, s")
@@ -511,8 +547,20 @@ def main(argv=None):
             diff = np.abs(oa[key + "_comp_fast"] - da[key + "_comp_ref"]) * 255
             r["o_vs_ref_mean"], r["o_vs_ref_max"] = float(diff.mean()), float(diff.max())
             r["alpha_mean_diff"] = float(np.abs(oa[key + "_rgba_fast"][..., 3] - da[key + "_rgba_ref"][..., 3]).mean() * 255)
-            if d.get("param_sizes") != o.get("param_sizes"):
-                r["note"] = "scenes differ: DiffVG %s shapes, ours %s" % (d.get("shapes"), o.get("shapes"))
+            notes = []
+            if d.get("svg_canvas") != o.get("svg_canvas"):
+                notes.append("svg_to_scene canvas DiffVG %s, ours %s" % tuple(
+                    "×".join("%g" % v for v in x.get("svg_canvas", [])) for x in (d, o)))
+            if d.get("kinds") != o.get("kinds"):
+                notes.append("shapes DiffVG %s, ours %s" % tuple(
+                    ", ".join("%d %s" % (n, k) for k, n in sorted(x.get("kinds", {}).items())) for x in (d, o)))
+            for k in ("geom", "fill", "stroke"):
+                a, b = d.get("param_sizes", {}).get(k, []), o.get("param_sizes", {}).get(k, [])
+                if a != b:
+                    notes.append("%s params DiffVG %d tensors / %d values, ours %d / %d: no cosine" %
+                                 (k, len(a), sum(a), len(b), sum(b)))
+            if notes:
+                r["note"] = "; ".join(notes)
         if key + "_grad0_geom" in oa and key + "_grad0_geom" in da:
             r["cos"] = {k: _cos(oa.get(key + "_grad0_" + k), da.get(key + "_grad0_" + k))
                         for k in ("geom", "fill", "stroke")}
@@ -520,6 +568,21 @@ def main(argv=None):
                                        (da[key + "_grad0_" + k] + da[key + "_grad1_" + k]) / 2
                                        if key + "_grad1_" + k in da else None)
                                for k in ("geom", "fill", "stroke")}
+        # finite differences: each backend's analytic gradient against its own FD
+        for who, arr in (("diffvg", da), ("ours", oa)):
+            if key + "_fd" in arr and key + "_grad0_geom" in arr:
+                idx, fd = arr[key + "_fd_idx"], arr[key + "_fd"]
+                an = arr[key + "_grad0_geom"][idx]
+                r["fd_" + who] = {"cos": _cos(an, fd),
+                                  "rel": float(np.linalg.norm(an - fd) / max(np.linalg.norm(fd), 1e-30))}
+                if who == "diffvg" and key + "_grad1_geom" in arr:
+                    an2 = 0.5 * (an + arr[key + "_grad1_geom"][idx])
+                    r["fd_diffvg"]["cos_mean01"] = _cos(an2, fd)
+        if (key + "_fd" in da and key + "_fd" in oa and da[key + "_fd_idx"].shape == oa[key + "_fd_idx"].shape
+                and (da[key + "_fd_idx"] == oa[key + "_fd_idx"]).all()
+                and d.get("param_sizes", {}).get("geom") == o.get("param_sizes", {}).get("geom")):
+            r["fd_cross"] = _cos(da[key + "_fd"], oa[key + "_fd"])
+            r["fd_ours_grad_vs_diffvg_fd"] = _cos(oa[key + "_grad0_geom"][oa[key + "_fd_idx"]], da[key + "_fd"])
         if args.save_png and ok_d:
             try:
                 _save_png(os.path.join(args.work_dir, "%s.png" % r["scene"]),
@@ -543,6 +606,8 @@ def _save_png(path, comps):
         import skimage.io
     except ImportError:
         return
+    if len(comps) == 3:  # DiffVG ref, DiffVG fast, ours: add |ours - ref| x4
+        comps = comps + [1 - np.clip(4 * np.abs(comps[2] - comps[0]), 0, 1)]
     img = np.concatenate([np.pad(c, ((0, 0), (0, 4), (0, 0)), constant_values=0.5) for c in comps], axis=1)
     skimage.io.imsave(path, (np.clip(img, 0, 1) * 255 + 0.5).astype(np.uint8), check_contrast=False)
 
@@ -604,6 +669,27 @@ def _markdown(args, dm, om, rows, missing):
         for s, who, e in errs:
             L.append("- %s, %s: `%s`" % (s, who, e.splitlines()[0][:300]))
     L.append("")
+    if args.fd > 0:
+        L.append("## Gradients against finite differences")
+        L.append("")
+        L.append("Up to %d geometry coordinates per scene (fixed random subset), central differences of the same loss:"
+                 " DiffVG at %d×%d samples (seed 0, h = %g px), ours h = %g px. cos and relative error"
+                 " ‖∇ − FD‖/‖FD‖ of each backend's analytic gradient against its own FD; the last columns:"
+                 " cos(ours FD, DiffVG FD) (do the two forward functions change the same way?) and"
+                 " cos(ours ∇, DiffVG FD)." % (args.fd, args.fd_samples, args.fd_samples, args.fd_h_diffvg, args.fd_h_ours))
+        L.append("")
+        L.append("| scene | DiffVG ∇ vs its FD: cos | rel err | DiffVG ∇ (seeds 0+1) vs FD: cos | ours ∇ vs its FD: cos | rel err |"
+                 " cos(ours FD, DiffVG FD) | cos(ours ∇, DiffVG FD) |")
+        L.append("|---|---|---|---|---|---|---|---|")
+        for r in rows:
+            o = r["ours"]
+            na = "not available" if not ours_ok else ("ours error" if o.get("error") else "—")
+            fdd, fdo = r.get("fd_diffvg", {}), r.get("fd_ours", {})
+            L.append("| %s | %s | %s | %s | %s | %s | %s | %s |" % (
+                r["scene"], _f(fdd.get("cos"), "%.4f"), _f(fdd.get("rel"), "%.3f"), _f(fdd.get("cos_mean01"), "%.4f"),
+                _f(fdo.get("cos"), "%.4f", na), _f(fdo.get("rel"), "%.3f", na),
+                _f(r.get("fd_cross"), "%.4f", na), _f(r.get("fd_ours_grad_vs_diffvg_fd"), "%.4f", na)))
+        L.append("")
     L.append("## Speed (ms per call, %d×%d)" % (args.size, args.size))
     L.append("")
     L.append("| scene | DiffVG fwd (%d²) | ours fwd (%d²) | fwd ratio DiffVG/ours | DiffVG fwd+bwd (%d²) | ours fwd+bwd (%d²) |"
