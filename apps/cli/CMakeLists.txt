@@ -1,14 +1,14 @@
 # The thin CLI: argument parsing and exit codes only; every command calls the library.
 set(cli_sources main.cpp)
 foreach(f command_render.cpp command_inspect.cpp command_normalize.cpp command_dev.cpp command_rig.cpp command_pose.cpp
-    command_export.cpp command_eval.cpp command_animate.cpp command_studio.cpp)
+    command_export.cpp command_eval.cpp command_animate.cpp command_studio.cpp command_batch.cpp)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${f})
     list(APPEND cli_sources ${f})
   endif()
 endforeach()
 add_executable(aniclipart ${cli_sources})
 # Commands still being built up register only when their file exists (main.cpp checks these).
-foreach(c export eval animate studio)
+foreach(c export eval animate studio batch)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/command_${c}.cpp)
     string(TOUPPER ${c} C)
     target_compile_definitions(aniclipart PRIVATE ANICLIPART_CLI_HAS_${C}=1)
@@ -18,7 +18,7 @@ target_link_libraries(aniclipart PRIVATE aniclipart::core aniclipart_torch CLI11
 if(TARGET aniclipart_imageio)
   target_link_libraries(aniclipart PRIVATE aniclipart::imageio)
 endif()
-foreach(m svg raster models rig motion deform guidance video vector_anim anim eval animate studio)
+foreach(m svg raster models rig motion deform guidance video vector_anim anim eval animate studio batch)
   if(TARGET aniclipart_${m})
     target_link_libraries(aniclipart PRIVATE aniclipart::${m})
   endif()

@@ -17,6 +17,7 @@ void add_rig_command(CLI::App& app);        // rig: SVG → rig.json (keypoints,
 void add_export_command(CLI::App& app);     // export: anim.json → GIF, MP4, WebP, PNG, SVG, Lottie, HTML
 void add_eval_command(CLI::App& app);       // eval: vector motion metrics, CLIP / X-CLIP scores
 void add_animate_command(CLI::App& app);    // animate: SVG/PNG + prompt → animation (video SDS)
-void add_studio_command(CLI::App& app);     // studio: the local web app (rig, pose, runs, exports)
+void add_studio_command(CLI::App& app);
+void add_batch_command(CLI::App& app);      // batch: a job file of animations (resumable, sharded, Slurm)     // studio: the local web app (rig, pose, runs, exports)
 
 }  // namespace aniclipart::cli

@@ -41,6 +41,9 @@ int main(int argc, char** argv) {
 #ifdef ANICLIPART_CLI_HAS_EVAL
   aniclipart::cli::add_eval_command(app);
 #endif
+#ifdef ANICLIPART_CLI_HAS_BATCH
+  aniclipart::cli::add_batch_command(app);
+#endif
 #ifdef ANICLIPART_CLI_HAS_STUDIO
   aniclipart::cli::add_studio_command(app);
 #endif

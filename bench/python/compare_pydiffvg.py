@@ -23,6 +23,10 @@ Scenes, all at a SIZE x SIZE canvas (render size = canvas size):
             applied to the shapes' own tensors, their stroke widths and shape_to_canvas, so both backends
             get geometry already in canvas pixels)
 
+With --ours, each SVG is also rendered by ours from DiffVG's own parse of it (DiffVG's worker dumps the
+fitted scene as JSON into --work-dir; rows "NAME (DiffVG's parse)"), which compares the renderers without
+the two SVG parsers' differences.
+
 Figures per scene:
   image  composite over white as AniClipart does (a * rgb + 1 - a), mean and max |Δ| in /255 units of
          ours (--ours-samples, default 2x2; ours is exact) against DiffVG at --ref-samples (16x16: its
@@ -31,6 +35,9 @@ Figures per scene:
          similarity between backends of dL/d(geometry: path/polygon points, circle centres and radii,
          rect corners), dL/d(fill colours) and dL/d(stroke colours). DiffVG's at --grad-samples (4x4),
          seed 0; its own seed 0 vs seed 1 cosine is given as the noise floor of its estimator.
+  fd     central finite differences of the same loss on --fd geometry coordinates (a fixed random subset):
+         each backend's analytic gradient against its own FD (DiffVG at --fd-samples, h --fd-h-diffvg;
+         ours h --fd-h-ours), and the two backends' FDs against each other.
   time   wall time of one render (serialize_scene + RenderFunction.apply) and of forward + backward
          (+ composite and loss), median of --runs after --warmup runs, DiffVG at --time-samples, ours at
          --ours-samples; ratio = DiffVG time / ours time (> 1: ours faster).
@@ -164,6 +171,72 @@ def _fit_svg(pydiffvg, torch, path, size, info):
     return shapes, groups
 
 
+def _scene_to_json(pydiffvg, torch, shapes, groups):
+    """A plain description of a (fitted) scene, so that the other backend can rebuild exactly the scene
+    this backend's svg_to_scene produced (renderer compared without the parser)."""
+    L = lambda t: t.detach().to(torch.float64).tolist() if isinstance(t, torch.Tensor) else t  # noqa: E731
+
+    def paint(c):
+        if c is None:
+            return None
+        if isinstance(c, torch.Tensor):
+            return {"constant": L(c)}
+        if hasattr(c, "begin"):
+            return {"linear": [L(c.begin), L(c.end), L(c.offsets), L(c.stop_colors)]}
+        return {"radial": [L(c.center), L(c.radius), L(c.offsets), L(c.stop_colors)]}
+
+    js = {"shapes": [], "groups": []}
+    for shp in shapes:
+        d = {"type": type(shp).__name__, "stroke_width": L(shp.stroke_width)}
+        if isinstance(shp, pydiffvg.Path):
+            d.update(ncp=[int(v) for v in shp.num_control_points.tolist()], points=L(shp.points), closed=bool(shp.is_closed))
+        elif isinstance(shp, pydiffvg.Polygon):
+            d.update(points=L(shp.points), closed=bool(shp.is_closed))
+        elif isinstance(shp, pydiffvg.Rect):
+            d.update(p_min=L(shp.p_min), p_max=L(shp.p_max))
+        else:  # Circle, Ellipse
+            d.update(radius=L(shp.radius), center=L(shp.center))
+        js["shapes"].append(d)
+    for g in groups:
+        js["groups"].append({"shape_ids": [int(v) for v in g.shape_ids.tolist()], "fill": paint(g.fill_color),
+                             "stroke": paint(g.stroke_color), "even_odd": bool(g.use_even_odd_rule),
+                             "shape_to_canvas": L(g.shape_to_canvas)})
+    return js
+
+
+def _scene_from_json(pydiffvg, torch, js):
+    T = lambda v, dt=torch.float32: torch.tensor(v, dtype=dt)  # noqa: E731
+
+    def paint(p):
+        if p is None:
+            return None
+        if "constant" in p:
+            return T(p["constant"])
+        if "linear" in p:
+            a, b, o, c = p["linear"]
+            return pydiffvg.LinearGradient(begin=T(a), end=T(b), offsets=T(o), stop_colors=T(c))
+        a, b, o, c = p["radial"]
+        return pydiffvg.RadialGradient(center=T(a), radius=T(b), offsets=T(o), stop_colors=T(c))
+
+    shapes = []
+    for d in js["shapes"]:
+        sw = T(d["stroke_width"])
+        if d["type"] == "Path":
+            shapes.append(pydiffvg.Path(num_control_points=T(d["ncp"], torch.int32), points=T(d["points"]),
+                                        is_closed=d["closed"], stroke_width=sw))
+        elif d["type"] == "Polygon":
+            shapes.append(pydiffvg.Polygon(points=T(d["points"]), is_closed=d["closed"], stroke_width=sw))
+        elif d["type"] == "Rect":
+            shapes.append(pydiffvg.Rect(p_min=T(d["p_min"]), p_max=T(d["p_max"]), stroke_width=sw))
+        else:
+            shapes.append(getattr(pydiffvg, d["type"])(radius=T(d["radius"]), center=T(d["center"]), stroke_width=sw))
+    groups = [pydiffvg.ShapeGroup(shape_ids=T(g["shape_ids"], torch.int32), fill_color=paint(g["fill"]),
+                                  use_even_odd_rule=g["even_odd"], stroke_color=paint(g["stroke"]),
+                                  shape_to_canvas=T(g["shape_to_canvas"]))
+              for g in js["groups"]]
+    return shapes, groups
+
+
 def _params(pydiffvg, torch, shapes, groups):
     """Marks the differentiable tensors, in a fixed order; returns {'geom': [...], 'fill': [...],
     'stroke': [...]} of leaf tensors."""
@@ -232,8 +305,15 @@ def _worker(args):
         info = {}
         if name in BUILTIN_SCENES:
             shapes, groups = BUILTIN_SCENES[name](pydiffvg, torch, size)
+        elif name.startswith("json:"):
+            with open(name[5:]) as f:
+                shapes, groups = _scene_from_json(pydiffvg, torch, json.load(f))
         else:
             shapes, groups = _fit_svg(pydiffvg, torch, name[4:], size, info)
+            if args.dump_dir:
+                with open(os.path.join(args.dump_dir, "scene_%s_%s.json" % (
+                        args.worker, os.path.splitext(os.path.basename(name))[0])), "w") as f:
+                    json.dump(_scene_to_json(pydiffvg, torch, shapes, groups), f)
         params = _params(pydiffvg, torch, shapes, groups)
         info["shapes"] = len(shapes)
         info["groups"] = len(groups)
@@ -404,7 +484,7 @@ def _run_backend(backend, pythonpath, args, scene_names, work):
                "--grad-samples", str(args.grad_samples), "--time-samples", str(args.time_samples),
                "--ours-samples", str(args.ours_samples), "--runs", str(args.runs), "--warmup", str(args.warmup),
                "--fd", str(args.fd), "--fd-samples", str(args.fd_samples), "--fd-h-diffvg", str(args.fd_h_diffvg),
-               "--fd-h-ours", str(args.fd_h_ours),
+               "--fd-h-ours", str(args.fd_h_ours), "--dump-dir", work,
                "--scene-names", json.dumps(scene_names)]
         t = time.perf_counter()
         with open(log_file, "w") as log:
@@ -493,12 +573,15 @@ def main(argv=None):
     ap.add_argument("--scenes", default="blob,evenodd,stroke,alpha",
                     help="comma-separated built-in scenes (blob,evenodd,stroke,alpha); empty for none")
     ap.add_argument("--svg", nargs="*", default=None, help="SVG files (default: 3 openclipart + dancer.svg)")
-    ap.add_argument("--save-png", action="store_true", help="write side-by-side composites into --work-dir")
+    ap.add_argument("--no-diffvg-parse", action="store_true",
+                    help="do not also render DiffVG's parse of each SVG with ours")
+    ap.add_argument("--save-png", action="store_true", help="write WORK/SCENE.png: DiffVG ref | DiffVG fast | ours | 1 - 4|ours - ref|")
     # worker mode (internal)
     ap.add_argument("--worker", choices=["diffvg", "ours"], help=argparse.SUPPRESS)
     ap.add_argument("--result", help=argparse.SUPPRESS)
     ap.add_argument("--scene-names", help=argparse.SUPPRESS)
     ap.add_argument("--start", type=int, default=0, help=argparse.SUPPRESS)
+    ap.add_argument("--dump-dir", default="", help=argparse.SUPPRESS)
     args = ap.parse_args(argv)
 
     if args.worker:
@@ -524,29 +607,46 @@ def main(argv=None):
                           "scenes": {}}, {})
     if args.ours:
         print("running ours (PYTHONPATH=%s)..." % args.ours_path, file=sys.stderr)
-        res["ours"] = _run_backend("ours", args.ours_path, args, scene_names, args.work_dir)
+        # Also DiffVG's own parse of each SVG (dumped by its worker), to compare the renderers alone.
+        extra = {}
+        for si, name in enumerate(scene_names):
+            if name.startswith("svg:") and not args.no_diffvg_parse:
+                j = os.path.join(args.work_dir, "scene_diffvg_%s.json" % os.path.splitext(os.path.basename(name))[0])
+                if os.path.exists(j):
+                    extra[si] = len(scene_names) + len(extra)
+        ours_names = scene_names + [
+            "json:" + os.path.join(args.work_dir, "scene_diffvg_%s.json" % os.path.splitext(os.path.basename(scene_names[si]))[0])
+            for si in extra]
+        res["ours"] = _run_backend("ours", args.ours_path, args, ours_names, args.work_dir)
+        res["ours"][0]["diffvg_parse_keys"] = {str(k): v for k, v in extra.items()}
     else:
         res["ours"] = ({"available": False, "error": "not requested (--ours)", "scenes": {}}, {})
 
     dm, da = res["diffvg"]
     om, oa = res["ours"]
     rows = []
-    for si, name in enumerate(scene_names):
-        key = "s%d" % si
+    entries = [(_scene_label(name), name, si, si) for si, name in enumerate(scene_names)]
+    for si, oi in sorted((int(k), v) for k, v in om.get("diffvg_parse_keys", {}).items()):
+        pos = max(i for i, e in enumerate(entries) if e[2] == si) + 1
+        entries.insert(pos, (_scene_label(scene_names[si]) + " (DiffVG's parse)", scene_names[si], si, oi))
+    for label, name, si, oi in entries:
+        key, okey = "s%d" % si, "s%d" % oi
         d = dm["scenes"].get(key, {})
-        o = om["scenes"].get(key, {})
-        r = {"scene": _scene_label(name), "name": name, "diffvg": d, "ours": o}
+        o = om["scenes"].get(okey, {})
+        if oi != si and o:
+            o = dict(o, svg_canvas=d.get("svg_canvas"), kinds=d.get("kinds"))  # it is DiffVG's own parse
+        r = {"scene": label, "name": name, "diffvg": d, "ours": o}
         ok_d = key + "_comp_ref" in da
-        ok_o = key + "_comp_fast" in oa
+        ok_o = okey + "_comp_fast" in oa
         if ok_d and key + "_comp_fast" in da:
             r["d_fast_vs_ref_mean"] = float(np.abs(da[key + "_comp_fast"] - da[key + "_comp_ref"]).mean() * 255)
         if key + "_grad1_geom" in da:
             r["d_self_cos"] = {k: _cos(da.get(key + "_grad0_" + k), da.get(key + "_grad1_" + k))
                                for k in ("geom", "fill", "stroke")}
         if ok_d and ok_o:
-            diff = np.abs(oa[key + "_comp_fast"] - da[key + "_comp_ref"]) * 255
+            diff = np.abs(oa[okey + "_comp_fast"] - da[key + "_comp_ref"]) * 255
             r["o_vs_ref_mean"], r["o_vs_ref_max"] = float(diff.mean()), float(diff.max())
-            r["alpha_mean_diff"] = float(np.abs(oa[key + "_rgba_fast"][..., 3] - da[key + "_rgba_ref"][..., 3]).mean() * 255)
+            r["alpha_mean_diff"] = float(np.abs(oa[okey + "_rgba_fast"][..., 3] - da[key + "_rgba_ref"][..., 3]).mean() * 255)
             notes = []
             if d.get("svg_canvas") != o.get("svg_canvas"):
                 notes.append("svg_to_scene canvas DiffVG %s, ours %s" % tuple(
@@ -561,32 +661,33 @@ def main(argv=None):
                                  (k, len(a), sum(a), len(b), sum(b)))
             if notes:
                 r["note"] = "; ".join(notes)
-        if key + "_grad0_geom" in oa and key + "_grad0_geom" in da:
-            r["cos"] = {k: _cos(oa.get(key + "_grad0_" + k), da.get(key + "_grad0_" + k))
+        if okey + "_grad0_geom" in oa and key + "_grad0_geom" in da:
+            r["cos"] = {k: _cos(oa.get(okey + "_grad0_" + k), da.get(key + "_grad0_" + k))
                         for k in ("geom", "fill", "stroke")}
-            r["cos_mean01"] = {k: _cos(oa.get(key + "_grad0_" + k),
+            r["cos_mean01"] = {k: _cos(oa.get(okey + "_grad0_" + k),
                                        (da[key + "_grad0_" + k] + da[key + "_grad1_" + k]) / 2
                                        if key + "_grad1_" + k in da else None)
                                for k in ("geom", "fill", "stroke")}
         # finite differences: each backend's analytic gradient against its own FD
         for who, arr in (("diffvg", da), ("ours", oa)):
-            if key + "_fd" in arr and key + "_grad0_geom" in arr:
-                idx, fd = arr[key + "_fd_idx"], arr[key + "_fd"]
-                an = arr[key + "_grad0_geom"][idx]
+            k0 = okey if who == "ours" else key
+            if k0 + "_fd" in arr and k0 + "_grad0_geom" in arr:
+                idx, fd = arr[k0 + "_fd_idx"], arr[k0 + "_fd"]
+                an = arr[k0 + "_grad0_geom"][idx]
                 r["fd_" + who] = {"cos": _cos(an, fd),
                                   "rel": float(np.linalg.norm(an - fd) / max(np.linalg.norm(fd), 1e-30))}
                 if who == "diffvg" and key + "_grad1_geom" in arr:
                     an2 = 0.5 * (an + arr[key + "_grad1_geom"][idx])
                     r["fd_diffvg"]["cos_mean01"] = _cos(an2, fd)
-        if (key + "_fd" in da and key + "_fd" in oa and da[key + "_fd_idx"].shape == oa[key + "_fd_idx"].shape
-                and (da[key + "_fd_idx"] == oa[key + "_fd_idx"]).all()
+        if (key + "_fd" in da and okey + "_fd" in oa and da[key + "_fd_idx"].shape == oa[okey + "_fd_idx"].shape
+                and (da[key + "_fd_idx"] == oa[okey + "_fd_idx"]).all()
                 and d.get("param_sizes", {}).get("geom") == o.get("param_sizes", {}).get("geom")):
-            r["fd_cross"] = _cos(da[key + "_fd"], oa[key + "_fd"])
-            r["fd_ours_grad_vs_diffvg_fd"] = _cos(oa[key + "_grad0_geom"][oa[key + "_fd_idx"]], da[key + "_fd"])
+            r["fd_cross"] = _cos(da[key + "_fd"], oa[okey + "_fd"])
+            r["fd_ours_grad_vs_diffvg_fd"] = _cos(oa[okey + "_grad0_geom"][oa[okey + "_fd_idx"]], da[key + "_fd"])
         if args.save_png and ok_d:
             try:
-                _save_png(os.path.join(args.work_dir, "%s.png" % r["scene"]),
-                          [da[key + "_comp_ref"], da[key + "_comp_fast"]] + ([oa[key + "_comp_fast"]] if ok_o else []))
+                _save_png(os.path.join(args.work_dir, "%s.png" % r["scene"].replace(" (DiffVG's parse)", ".diffvg_parse")),
+                          [da[key + "_comp_ref"], da[key + "_comp_fast"]] + ([oa[okey + "_comp_fast"]] if ok_o else []))
             except Exception as e:  # noqa: BLE001
                 print("png: %s" % e, file=sys.stderr)
         rows.append(r)
@@ -648,14 +749,17 @@ def _markdown(args, dm, om, rows, missing):
              " DiffVG-%d² vs its %d²: mean \\|Δ\\| /255 | cos ∇geom | cos ∇fill | cos ∇stroke | DiffVG self-cos ∇geom / ∇fill / ∇stroke |" %
              (args.ref_samples, args.time_samples, args.ref_samples))
     L.append("|---|---|---|---|---|---|---|---|---|---|")
+    notes = []
     for r in rows:
         d, o = r["diffvg"], r["ours"]
+        if r.get("note"):
+            notes.append(r["note"])
         na = "not available" if not ours_ok else ("ours error" if o.get("error") else "—")
         shapes = "%s/%s" % (d.get("shapes", "—"), o.get("shapes", "—") if ours_ok else "—")
         cos = r.get("cos", {})
         sc = r.get("d_self_cos", {})
         L.append("| %s | %s | %s | %s | %s | %s | %s | %s | %s | %s |" % (
-            r["scene"] + (" (%s)" % r["note"] if r.get("note") else ""), shapes,
+            r["scene"] + (" [%d]" % len(notes) if r.get("note") else ""), shapes,
             _f(r.get("o_vs_ref_mean"), "%.3f", na),
             _f(r.get("o_vs_ref_max"), "%.1f", na),
             _f(r.get("alpha_mean_diff"), "%.3f", na),
@@ -663,6 +767,10 @@ def _markdown(args, dm, om, rows, missing):
             _f(cos.get("geom"), "%.4f", na), _f(cos.get("fill"), "%.4f", na if "cos" not in r else "—"),
             _f(cos.get("stroke"), "%.4f", na if "cos" not in r else "—"),
             " / ".join(_f(sc.get(k), "%.4f") for k in ("geom", "fill", "stroke"))))
+    if notes:
+        L.append("")
+        for i, n in enumerate(notes):
+            L.append("[%d] %s" % (i + 1, n))
     errs = [(r["scene"], who, r[who]["error"]) for r in rows for who in ("diffvg", "ours") if r[who].get("error")]
     if errs:
         L.append("")
@@ -720,7 +828,7 @@ def _conv(meta, rows, who):
         s = r[who]
         if s and "output_shape" in s and shape is None:
             shape = "apply() → %s %s" % ("×".join(map(str, s["output_shape"])), s["output_dtype"])
-        if s and "svg_canvas" in s:
+        if s and "svg_canvas" in s and "DiffVG's parse" not in r["scene"]:
             canv.append("%s %s" % (r["scene"], "×".join("%g" % v for v in s["svg_canvas"])))
     if shape is None:
         return "no output"

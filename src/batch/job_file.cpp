@@ -2,6 +2,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <algorithm>
 #include <set>
 #include <sstream>
 
@@ -97,7 +98,7 @@ std::vector<JobItem> read_job_file(const std::string& path, const json& defaults
 
   // Every record as (line, JSON object), or the line's parse error.
   std::vector<std::pair<int, json>> records;
-  std::vector<std::string> errors;
+  std::vector<std::pair<int, std::string>> errors;  // (line, problem)
   if (csv) {
     std::vector<std::string> header, row;
     int line = 1;
@@ -105,7 +106,7 @@ std::vector<JobItem> read_job_file(const std::string& path, const json& defaults
     for (int start = line; read_csv_record(in, row, line); start = line) {
       if (row.size() == 1 && row[0].empty()) continue;
       if (row.size() != header.size()) {
-        errors.push_back(str_cat("line ", start, ": ", row.size(), " fields, the header has ", header.size()));
+        errors.push_back({start, str_cat(row.size(), " fields, the header has ", header.size())});
         continue;
       }
       json j = json::object();
@@ -121,7 +122,7 @@ std::vector<JobItem> read_job_file(const std::string& path, const json& defaults
       if (first == std::string::npos || text[first] == '#') continue;
       json j = json::parse(text, nullptr, false);
       if (j.is_discarded() || !j.is_object()) {
-        errors.push_back(str_cat("line ", line, ": not a JSON object"));
+        errors.push_back({line, "not a JSON object"});
         continue;
       }
       records.emplace_back(line, std::move(j));
@@ -170,16 +171,21 @@ std::vector<JobItem> read_job_file(const std::string& path, const json& defaults
         bad.push_back(e.what());
       }
     }
-    if (bad.empty() && check) {
-      const std::string why = check(item);
-      if (!why.empty()) bad.push_back(why);
+    // The options are checked whenever the item has a clipart and a prompt, so that one pass reports them too.
+    if (check && !item.input.empty() && !item.prompt.empty()) {
+      std::error_code ec;
+      if (fs::is_regular_file(item.input, ec)) {
+        const std::string why = check(item);
+        if (!why.empty()) bad.push_back(why);
+      }
     }
-    for (const auto& b : bad) errors.push_back(str_cat("line ", line, ": ", b));
+    for (const auto& b : bad) errors.push_back({line, b});
     if (bad.empty()) items.push_back(std::move(item));
   }
   if (!errors.empty()) {
+    std::stable_sort(errors.begin(), errors.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
     std::string msg = str_cat(errors.size(), " problem(s) in the job file:");
-    for (const auto& e : errors) msg += "\n  " + e;
+    for (const auto& [line, e] : errors) msg += str_cat("\n  line ", line, ": ", e);
     throw input_error(path, msg);
   }
   return items;

@@ -40,40 +40,57 @@ used_ports() {
 
 # pick_ports N: print N distinct free TCP ports in 20000..59999.
 pick_ports() {
-    local n=$1 used picked="" p
+    local n=$1 used picked="" k=0 p
     used=" $(used_ports | tr '\n' ' ') "
-    while [ "$(echo $picked | wc -w)" -lt "$n" ]; do
+    while [ "$k" -lt "$n" ]; do
         p=$((20000 + (RANDOM * 32768 + RANDOM) % 40000))
-        case "$used $picked " in *" $p "*) continue ;; esac
+        case "$used$picked " in *" $p "*) continue ;; esac
         picked="$picked $p"
+        k=$((k + 1))
     done
-    echo $picked
+    echo "${picked# }"
 }
 
 # --- pid helpers ---------------------------------------------------------------
-pid_alive() { [ -n "${1:-}" ] && kill -0 "$1" 2>/dev/null; }
-pid_of() { [ -s "$1" ] && tr -dc '0-9' <"$1" || true; }
+# Alive and not a zombie (a container's PID 1 may never reap our daemons).
+pid_alive() {
+    [ -n "${1:-}" ] && kill -0 "$1" 2>/dev/null &&
+        ! awk '{ exit !($3 == "Z") }' "/proc/$1/stat" 2>/dev/null
+}
+pid_of() { if [ -s "$1" ]; then tr -dc '0-9' <"$1"; fi; }
 
-# stop_pidfile FILE NAME: TERM the process in FILE (if it is NAME), wait, KILL.
-stop_pidfile() {
-    local file=$1 name=$2 pid i
-    pid=$(pid_of "$file")
-    if pid_alive "$pid"; then
-        # Make sure the pid was not recycled by an unrelated process.
-        if grep -q "$name" "/proc/$pid/comm" 2>/dev/null; then
-            kill -TERM "$pid" 2>/dev/null || true
-            for i in $(seq 1 100); do
-                pid_alive "$pid" || break
-                sleep 0.1
-            done
-            if pid_alive "$pid"; then
-                log "$name ($pid) ignored TERM; killing"
-                kill -KILL "$pid" 2>/dev/null || true
-                for i in $(seq 1 50); do pid_alive "$pid" || break; sleep 0.1; done
-            fi
-        fi
-    fi
-    rm -f "$file"
+# Pid from FILE if it is alive and really NAME (not a recycled pid).
+live_pid() {
+    local pid
+    pid=$(pid_of "$1")
+    pid_alive "$pid" && grep -q "$2" "/proc/$pid/comm" 2>/dev/null && echo "$pid"
+    return 0
+}
+
+# stop_pidfiles FILE:NAME...: TERM them all at once, wait up to 10 s, KILL.
+stop_pidfiles() {
+    local spec pids="" pid i left
+    for spec in "$@"; do
+        pid=$(live_pid "${spec%%:*}" "${spec#*:}")
+        [ -n "$pid" ] && { kill -TERM "$pid" 2>/dev/null || true; pids="$pids $pid"; }
+    done
+    for i in $(seq 1 100); do
+        left=""
+        for pid in $pids; do pid_alive "$pid" && left="$left $pid"; done
+        [ -z "$left" ] && break
+        sleep 0.1
+    done
+    for pid in $left; do
+        log "pid $pid ignored TERM; killing"
+        kill -KILL "$pid" 2>/dev/null || true
+    done
+    for i in $(seq 1 50); do
+        left=""
+        for pid in $pids; do pid_alive "$pid" && left="$left $pid"; done
+        [ -z "$left" ] && break
+        sleep 0.1
+    done
+    for spec in "$@"; do rm -f "${spec%%:*}"; done
 }
 
 # --- conf ----------------------------------------------------------------------
@@ -100,7 +117,7 @@ SlurmUser=root
 SlurmdUser=root
 $auth_lines
 StateSaveLocation=$dir/state
-SlurmdSpoolDir=$dir/spool/%n
+SlurmdSpoolDir=$dir/spool
 SlurmctldPidFile=$dir/slurmctld.pid
 SlurmdPidFile=$dir/slurmd.pid
 SlurmctldLogFile=$dir/log/slurmctld.log
@@ -140,7 +157,7 @@ EOF
 start_munge() {
     local dir=$1 i
     mkdir -p "$dir/munge"
-    chmod 700 "$dir/munge"
+    chmod 711 "$dir/munge"
     if [ ! -s "$dir/munge/munge.key" ]; then
         if command -v mungekey >/dev/null; then
             mungekey --create --keyfile="$dir/munge/munge.key" --force
@@ -182,9 +199,9 @@ cmd_stop() {
             sleep 0.25
         done
     fi
-    stop_pidfile "$dir/slurmd.pid" slurmd
-    stop_pidfile "$dir/slurmctld.pid" slurmctld
-    stop_pidfile "$dir/munge/munged.pid" munged
+    stop_pidfiles "$dir/slurmd.pid:slurmd" "$dir/slurmctld.pid:slurmctld"
+    # munged last: the Slurm daemons authenticate through it until they exit.
+    stop_pidfiles "$dir/munge/munged.pid:munged"
 }
 
 try_start() {
@@ -194,7 +211,7 @@ try_start() {
     slurmd_port=${ports#* }
     # Stale state from an earlier run would resurrect old jobs: start clean.
     rm -rf "$dir/state" "$dir/spool" "$dir/log"
-    mkdir -p "$dir/state" "$dir/spool/$NODE" "$dir/log"
+    mkdir -p "$dir/state" "$dir/spool" "$dir/log"
     write_conf "$dir" "$ctld_port" "$slurmd_port"
     [ "$AUTH" = none ] || start_munge "$dir"
 
@@ -205,18 +222,23 @@ try_start() {
         { dump_logs "$dir"; return 1; }
 
     export SLURM_CONF=$dir/slurm.conf
-    for i in $(seq 1 $((TIMEOUT * 2))); do
-        state=$(sinfo -h -N -n "$NODE" -o '%T' 2>/dev/null || true)
-        case "$state" in
-            idle) log "node $NODE idle after ~$((i / 2))s (ports $ctld_port/$slurmd_port)"; return 0 ;;
-        esac
-        # A daemon that died (e.g. port taken) will not come back: retry early.
-        if [ "$i" -gt 4 ] && { ! pid_alive "$(pid_of "$dir/slurmctld.pid")" ||
-            ! pid_alive "$(pid_of "$dir/slurmd.pid")"; }; then
+    local t0=$SECONDS i=0
+    while [ $((SECONDS - t0)) -lt "$TIMEOUT" ]; do
+        i=$((i + 1))
+        # A daemon that died (e.g. its port was taken: "Address already in
+        # use" in its log) will not come back: give up on these ports early.
+        if grep -qs 'fatal:' "$dir/log/slurmctld.log" "$dir/log/slurmd.log" ||
+            { [ "$i" -gt 4 ] && { ! pid_alive "$(pid_of "$dir/slurmctld.pid")" ||
+                ! pid_alive "$(pid_of "$dir/slurmd.pid")"; }; }; then
             log "a daemon exited during start-up"
             dump_logs "$dir"
             return 1
         fi
+        # timeout: something else listening on our port may never answer.
+        state=$(timeout 5 sinfo -h -N -n "$NODE" -o '%T' 2>/dev/null || true)
+        case "$state" in
+            idle) log "node $NODE idle after ~$((SECONDS - t0))s (ports $ctld_port/$slurmd_port)"; return 0 ;;
+        esac
         sleep 0.5
     done
     log "node $NODE not idle after ${TIMEOUT}s (state: '${state:-?}')"
@@ -229,6 +251,9 @@ cmd_start() {
     local dir=$1 attempt
     mkdir -p "$dir"
     dir=$(cd "$dir" && pwd)
+    # slurmstepd listens on DIR/spool/NODE_JOBID.STEPID (up to ~45 chars) and
+    # a unix socket path is limited to 108 bytes: keep DIR short.
+    [ ${#dir} -le 60 ] || die "DIR too long (${#dir} > 60 chars): $dir; use e.g. mktemp -d /tmp/slurm.XXXXXX"
     [ "$(id -u)" = 0 ] || die "must run as root (SlurmUser=root)"
     for b in slurmctld slurmd; do
         [ -x "$SBIN/$b" ] || die "$SBIN/$b missing: apt-get install slurm-wlm"
