@@ -146,8 +146,11 @@ ckpt=$OUT/rq_ckpt_\$SLURM_ARRAY_TASK_ID
 n=\$(cat \$ckpt 2>/dev/null || echo 0)
 echo "start \$me job=\$SLURM_JOB_ID restart=\${SLURM_RESTART_COUNT:-unset} ckpt=\$n" >> \$log
 on_term() {
+    # Requeueing a running job makes Slurm TERM it (then KILL after KillWait):
+    # ignore that second TERM, or this trap runs again in the middle.
+    trap '' TERM
     echo "got TERM" >> \$log
-    echo \$((n + 1)) > \$ckpt
+    echo \$((n + 1)) > \$ckpt       # checkpoint first, then requeue
     scontrol requeue "\$me" >> \$log 2>&1 && echo "requeued \$me" >> \$log
     exit 0
 }
@@ -171,6 +174,7 @@ sleep 0.5
 T_TERM=$(since "$T")
 grep -q "^start ${J2}_1 .*restart=unset ckpt=0" "$OUT/rq_1.log" || fail "task 1 first run"
 grep -q "^requeued ${J2}_1" "$OUT/rq_1.log" || fail "task 1 did not requeue itself"
+[ "$(grep -c '^got TERM' "$OUT/rq_1.log")" = 1 ] || fail "task 1 trap ran more than once"
 grep -q "^start ${J2}_1 .*restart=1 ckpt=1" "$OUT/rq_1.log" || fail "task 1 rerun (SLURM_RESTART_COUNT=1)"
 file_has "$OUT/rq_1.log" "resumed from ckpt=1" || fail "task 1 did not resume"
 [ "$(grep -c '^start' "$OUT/rq_0.log")" = 1 ] || fail "task 0 was disturbed"
