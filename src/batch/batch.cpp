@@ -217,7 +217,8 @@ BatchResult run_batch(const std::vector<JobItem>& items, const BatchOptions& o, 
     std::set<std::string> known;
     if (is_file(out / "batch.json")) {
       try {
-        for (const auto& id : json::parse(core::read_file((out / "batch.json").string())).at("items"))
+        const json list = json::parse(core::read_file((out / "batch.json").string()));
+        for (const auto& id : list.at("items"))
           if (known.insert(id.get<std::string>()).second) ids.push_back(id);
       } catch (const std::exception&) {
       }
@@ -311,7 +312,8 @@ BatchSummary summarize(const std::string& out_dir) {
   std::set<std::string> known;
   if (is_file(out / "batch.json")) {
     try {
-      for (const auto& id : json::parse(core::read_file((out / "batch.json").string())).at("items"))
+      const json list = json::parse(core::read_file((out / "batch.json").string()));
+      for (const auto& id : list.at("items"))
         if (known.insert(id.get<std::string>()).second) ids.push_back(id.get<std::string>());
     } catch (const std::exception& e) {
       throw input_error((out / "batch.json").string(), std::string("not a batch list: ") + e.what());
