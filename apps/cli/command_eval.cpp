@@ -29,8 +29,34 @@ namespace fs = std::filesystem;
 
 struct EvalMotionArgs {
   std::vector<std::string> inputs;
-  bool json = false;
+  bool json = false, summary = false;
 };
+
+// Mean and median of the finite values (NaN when there are none).
+std::pair<double, double> mean_median(std::vector<double> v) {
+  v.erase(std::remove_if(v.begin(), v.end(), [](double x) { return !std::isfinite(x); }), v.end());
+  if (v.empty()) return {NAN, NAN};
+  double sum = 0;
+  for (double x : v) sum += x;
+  std::sort(v.begin(), v.end());
+  const size_t n = v.size();
+  return {sum / static_cast<double>(n), n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2])};
+}
+
+// The summary rows of a table: per column (key → values) the mean and the median.
+nlohmann::json summary_of(const nlohmann::json& rows, const std::vector<std::string>& keys) {
+  nlohmann::json mean = nlohmann::json::object(), median = nlohmann::json::object();
+  for (const auto& k : keys) {
+    std::vector<double> v;
+    for (const auto& r : rows) v.push_back(r.contains(k) && r[k].is_number() ? r[k].get<double>() : NAN);
+    const auto [m, md] = mean_median(v);
+    mean[k] = std::isfinite(m) ? nlohmann::json(m) : nlohmann::json(nullptr);
+    median[k] = std::isfinite(md) ? nlohmann::json(md) : nlohmann::json(nullptr);
+  }
+  return {{"items", rows}, {"count", rows.size()}, {"mean", mean}, {"median", median}};
+}
+
+double num(const nlohmann::json& j, const char* k) { return j.contains(k) && j[k].is_number() ? j[k].get<double>() : NAN; }
 
 // anim.json files named directly, and every */anim.json (recursively, sorted) of a folder.
 std::vector<std::string> animation_files(const std::vector<std::string>& inputs) {
@@ -69,8 +95,9 @@ void run_eval_motion(const EvalMotionArgs& a) {
                     {"keypoints", m.keypoints},
                     {"points", m.points}});
   }
+  const std::vector<std::string> keys{"motion_vibrancy", "temporal_consistency", "geometric_deviation"};
   if (a.json) {
-    std::cout << (rows.size() == 1 ? rows[0] : rows).dump(2) << "\n";
+    std::cout << (a.summary ? summary_of(rows, keys) : rows.size() == 1 ? rows[0] : rows).dump(2) << "\n";
     return;
   }
   // "↑"/"↓" are 3 bytes but 1 column: header widths are 2 more than the number columns.
@@ -81,13 +108,20 @@ void run_eval_motion(const EvalMotionArgs& a) {
   for (size_t i = 0; i < files.size(); ++i)
     std::printf("%-*s %16.4f %20.4f %20.6f\n", name_w, files[i].c_str(), metrics[i].motion_vibrancy,
                 metrics[i].temporal_consistency, metrics[i].geometric_deviation);
+  if (files.size() > 1) {
+    const nlohmann::json s = summary_of(rows, keys);
+    for (const char* which : {"mean", "median"})
+      std::printf("%-*s %16.4f %20.4f %20.6f\n", name_w, (std::string(which) + " of " + std::to_string(files.size())).c_str(),
+                  num(s[which], "motion_vibrancy"), num(s[which], "temporal_consistency"),
+                  num(s[which], "geometric_deviation"));
+  }
 }
 
 struct EvalArgs {
   std::vector<std::string> inputs;
   std::string prompt, clip, xclip, xclip_text = "conditioned";
   int size = 224;
-  bool json = false;
+  bool json = false, summary = false;
 };
 
 // The prompt of an animation: --prompt, else its settings' "prompt" (written by `aniclipart animate`).
@@ -152,8 +186,10 @@ void run_eval(const EvalArgs& a) {
                     {"keypoints", r.m.keypoints},
                     {"points", r.m.points}});
   }
+  const std::vector<std::string> keys{"clip_identity", "xclip_alignment", "motion_vibrancy", "temporal_consistency",
+                                      "geometric_deviation"};
   if (a.json) {
-    std::cout << (rows.size() == 1 ? rows[0] : rows).dump(2) << "\n";
+    std::cout << (a.summary ? summary_of(rows, keys) : rows.size() == 1 ? rows[0] : rows).dump(2) << "\n";
     return;
   }
   // One row per run; the first column as wide as the longest path ("↑"/"↓" are 3 bytes, 1 column).
@@ -166,6 +202,16 @@ void run_eval(const EvalArgs& a) {
     std::printf("%-*s %s %s %s %s %s\n", name_w, files[i].c_str(), cell(r.identity, 14, 4).c_str(),
                 cell(r.alignment, 15, 4).c_str(), cell(r.m.motion_vibrancy, 15, 4).c_str(),
                 cell(r.m.temporal_consistency, 21, 4).c_str(), cell(r.m.geometric_deviation, 21, 6).c_str());
+  }
+  if (files.size() > 1) {  // the paper-table rows
+    const nlohmann::json s = summary_of(rows, keys);
+    for (const char* which : {"mean", "median"}) {
+      const nlohmann::json& m = s[which];
+      std::printf("%-*s %s %s %s %s %s\n", name_w, (std::string(which) + " of " + std::to_string(files.size())).c_str(),
+                  cell(num(m, "clip_identity"), 14, 4).c_str(), cell(num(m, "xclip_alignment"), 15, 4).c_str(),
+                  cell(num(m, "motion_vibrancy"), 15, 4).c_str(), cell(num(m, "temporal_consistency"), 21, 4).c_str(),
+                  cell(num(m, "geometric_deviation"), 21, 6).c_str());
+    }
   }
 }
 
@@ -191,11 +237,13 @@ void add_eval_command(CLI::App& app) {
                   "X-CLIP text embedding: conditioned (the model's video-conditioned prompts) | plain (get_text_features)")
       ->capture_default_str();
   cmd->add_flag("--json", args->json, "print JSON (an object for one animation, else an array) instead of a table");
+  cmd->add_flag("--summary", args->summary, "with --json: {items, count, mean, median} (the table always ends with them)");
   auto margs = std::make_shared<EvalMotionArgs>();
   CLI::App* motion = cmd->add_subcommand(
       "motion", "motion vibrancy, temporal consistency and geometric deviation (the paper's vector metrics)");
   motion->add_option("anim", margs->inputs, "anim.json files, or folders of runs (every anim.json below)")->required();
   motion->add_flag("--json", margs->json, "print JSON instead of a table");
+  motion->add_flag("--summary", margs->summary, "with --json: {items, count, mean, median} (the table always ends with them)");
   motion->callback([margs] { run_eval_motion(*margs); });
   cmd->callback([args, motion] {
     if (motion->parsed()) {

@@ -85,6 +85,15 @@ TEST(batch_cli, runs_skips_done_items_and_records_a_bad_one) {
   const json js = json::parse(j.out.substr(j.out.find('{')));
   EXPECT_EQ(js["done"], 2);
   EXPECT_EQ(js["items"].size(), 3u);
+  // The batch as a paper table: one row per item with an animation, and the mean and median.
+  const CliRun e = run("eval motion " + runs + " --json --summary");
+  ASSERT_EQ(e.code, 0) << e.out;
+  const json ev = json::parse(e.out.substr(e.out.find('{')));
+  ASSERT_EQ(ev["count"], 2);
+  const double v0 = ev["items"][0]["motion_vibrancy"], v1 = ev["items"][1]["motion_vibrancy"];
+  EXPECT_NEAR(ev["mean"]["motion_vibrancy"].get<double>(), 0.5 * (v0 + v1), 1e-12);
+  EXPECT_NEAR(ev["median"]["motion_vibrancy"].get<double>(), 0.5 * (v0 + v1), 1e-12);
+  EXPECT_NE(run("eval motion " + runs).out.find("mean of 2"), std::string::npos);
   // A job file with problems is refused whole (exit 2) before anything runs.
   std::ofstream(d / "bad.jsonl") << "{\"id\": \"z\", \"input\": \"dog.svg\", \"prompt\": \"x\", \"framez\": 4}\n";
   const CliRun v = run("batch " + (d / "bad.jsonl").string() + " -o " + (d / "runs2").string() + common());

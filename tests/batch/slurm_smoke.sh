@@ -167,8 +167,11 @@ scancel --full --signal=TERM "${J2}_1"
 held_on_begin() { [ "$(reason "$1")" = BeginTime ]; }
 wait_until 20 held_on_begin "${J2}_1" ||
     fail "task ${J2}_1 not pending on BeginTime: $(state "${J2}_1") $(reason "${J2}_1")"
-echo "requeued task ${J2}_1 pending, StartTime=$(squeue -h -j "${J2}_1" -o %S); releasing now"
-scontrol update JobId="${J2}_1" StartTime=now
+echo "requeued task ${J2}_1 pending, StartTime=$(squeue -h -j "${J2}_1" -o %S); moving it to now+2s"
+# Not StartTime=now: slurmd revoked the job's old credential at the requeue
+# (1 s resolution); a relaunch within that same second is killed with "Job
+# credential revoked" (exit 1, and the task is lost, not requeued again).
+scontrol update JobId="${J2}_1" StartTime=now+2
 wait_until 60 queue_empty_for "$J2" || fail "array $J2 not done"
 sleep 0.5
 T_TERM=$(since "$T")
