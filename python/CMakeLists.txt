@@ -24,16 +24,19 @@ target_link_libraries(_aniclipart PRIVATE aniclipart::animate aniclipart::anim a
 target_compile_definitions(_aniclipart PRIVATE TORCH_EXTENSION_NAME=_aniclipart)
 set(pkg ${CMAKE_CURRENT_BINARY_DIR}/aniclipart)
 set_target_properties(_aniclipart PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${pkg})
-# The package's Python files next to the extension (copied at build time, so edits show up on rebuild).
+# The package's Python files next to the extension, refreshed whenever one changes (a target of their own,
+# since the extension need not relink for a .py edit).
 file(GLOB py_files CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/aniclipart/*.py)
-foreach(f ${py_files})
-  get_filename_component(n ${f} NAME)
-  add_custom_command(TARGET _aniclipart POST_BUILD COMMAND ${CMAKE_COMMAND} -E copy_if_different ${f} ${pkg}/${n})
+set(py_copies)
+foreach(f ${py_files} ${CMAKE_CURRENT_SOURCE_DIR}/pydiffvg/__init__.py)
+  file(RELATIVE_PATH rel ${CMAKE_CURRENT_SOURCE_DIR} ${f})
+  string(REPLACE "pydiffvg/" "shim/pydiffvg/" rel ${rel})
+  add_custom_command(OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/${rel}
+    COMMAND ${CMAKE_COMMAND} -E copy_if_different ${f} ${CMAKE_CURRENT_BINARY_DIR}/${rel} DEPENDS ${f})
+  list(APPEND py_copies ${CMAKE_CURRENT_BINARY_DIR}/${rel})
 endforeach()
-add_custom_command(TARGET _aniclipart POST_BUILD
-  COMMAND ${CMAKE_COMMAND} -E make_directory ${CMAKE_CURRENT_BINARY_DIR}/shim/pydiffvg
-  COMMAND ${CMAKE_COMMAND} -E copy_if_different ${CMAKE_CURRENT_SOURCE_DIR}/pydiffvg/__init__.py
-          ${CMAKE_CURRENT_BINARY_DIR}/shim/pydiffvg/__init__.py)
+add_custom_target(aniclipart_python_files ALL DEPENDS ${py_copies})
+add_dependencies(_aniclipart aniclipart_python_files)
 # `cmake --install <build> --component python` (scripts/install-python.sh): into the interpreter's own
 # site-packages (/usr/local/lib/python3.11/dist-packages for Debian's /usr/bin/python3; no pip, so no
 # PEP 668 override). The top-level `pydiffvg` shim only with -DANICLIPART_INSTALL_PYDIFFVG_SHIM=ON.

@@ -16,6 +16,7 @@ packages=(
   librsvg2-bin openclipart-svg
   libzip-dev librlottie-dev chromium libcpp-httplib-dev
   python3-dev pybind11-dev python3-torch python3-pytest
+  slurm-wlm
 )
 # Node.js and npm may come from elsewhere (a newer Node than Debian's); only install Debian's when absent.
 command -v npm >/dev/null 2>&1 || packages+=(nodejs npm)

@@ -321,14 +321,7 @@ class RenderFunction:
                     h = torch.cat([pts, torch.ones(pts.shape[0], 1)], 1) @ m.t()
                     pts = h[:, :2] / h[:, 2:3]
                 contours.append((pts * scale, closed, shape))
-            fill_spec, fill_row = _paint(g.fill_color, sx, sy)
-            if fill_spec is not None:
-                if isinstance(g.fill_color, (LinearGradient, RadialGradient)) and g.fill_color.stop_colors.requires_grad:
-                    _warn_once("stops", "aniclipart.pydiffvg: gradient stops are constants for autograd")
-                specs.append({"contours": [(c[0].shape[0], c[1]) for c in contours], "fill": fill_spec,
-                              "fill_rule": "evenodd" if g.use_even_odd_rule else "nonzero", "id": g.id})
-                points += [c[0] for c in contours]
-                colors.append(fill_row)
+            # DiffVG paints a group's strokes under its fill (only their outer half shows).
             stroke_spec, stroke_row = _paint(g.stroke_color, sx, sy)
             if stroke_spec is not None:
                 for pts, closed, shape in contours:
@@ -342,6 +335,14 @@ class RenderFunction:
                                   "join": "round", "cap": "round", "id": g.id})
                     points.append(pts)
                     colors.append(stroke_row)
+            fill_spec, fill_row = _paint(g.fill_color, sx, sy)
+            if fill_spec is not None:
+                if isinstance(g.fill_color, (LinearGradient, RadialGradient)) and g.fill_color.stop_colors.requires_grad:
+                    _warn_once("stops", "aniclipart.pydiffvg: gradient stops are constants for autograd")
+                specs.append({"contours": [(c[0].shape[0], c[1]) for c in contours], "fill": fill_spec,
+                              "fill_rule": "evenodd" if g.use_even_odd_rule else "nonzero", "id": g.id})
+                points += [c[0] for c in contours]
+                colors.append(fill_row)
         device = get_device()
         if specs:
             scene = _ext.scene_from_specs(float(width), float(height), specs)
@@ -367,7 +368,7 @@ class RenderFunction:
 def _segments_to_path(points, closed, stroke_width):
     """A Path (all cubic segments) from a cubic contour [1 + 3n, 2]."""
     n = (points.shape[0] - 1) // 3
-    if closed and n > 0 and torch.equal(points[0], points[-1]):
+    if closed and n > 0 and (points[0] - points[-1]).abs().max() <= 1e-5:
         pts = points[:-1]
     elif closed:
         # An implicit closing line: make it an explicit cubic back to the start.
@@ -379,25 +380,61 @@ def _segments_to_path(points, closed, stroke_width):
     return Path(torch.full((n,), 2, dtype=torch.int32), pts.contiguous(), closed, stroke_width=stroke_width)
 
 
+def _user_units(filename, scene):
+    """(scale, offset, canvas w, canvas h) from our pixel coordinates to DiffVG's: the viewBox's user units with
+    its origin ignored and its size (truncated) as the canvas; without a viewBox the coordinates stay (user units
+    are pixels) and the canvas is width/height with their units stripped (DiffVG reads "170pt" as 170)."""
+    import re
+    with open(filename, "rb") as f:
+        head = f.read(65536).decode("utf-8", "replace")
+    m = re.search(r"<svg\b[^>]*>", head, re.S)
+    root = m.group(0) if m else ""
+
+    def attr(name):
+        a = re.search(r"\s" + name + r"\s*=\s*([\"'])(.*?)\1", root, re.S)
+        return a.group(2) if a else None
+
+    vb = attr("viewBox")
+    if vb:
+        nums = [float(v) for v in re.split(r"[\s,]+", vb.strip()) if v]
+        if len(nums) == 4 and nums[2] > 0 and nums[3] > 0 and scene.width > 0:
+            k = nums[2] / scene.width
+            return k, (nums[0], nums[1]), int(nums[2]), int(nums[3])
+    w, h = attr("width"), attr("height")
+
+    def number(v):
+        n = re.match(r"\s*([0-9.eE+-]+)", v or "")
+        return float(n.group(1)) if n else None
+
+    nw, nh = number(w), number(h)
+    if nw and nh:
+        return 1.0, (0.0, 0.0), int(nw), int(nh)  # no viewBox: user units are pixels; the canvas is the bare numbers
+    return 1.0, (0.0, 0.0), int(round(scene.width)), int(round(scene.height))
+
+
 def svg_to_scene(filename):
     """Reads an SVG as DiffVG does: (canvas_width, canvas_height, shapes, shape_groups). Every contour becomes a
-    cubic Path; a path element's contours share one ShapeGroup; stroke widths are halved (DiffVG's half-width);
-    opacities are folded into the colours' alpha; gradients become Linear/RadialGradient (their transforms applied
-    to the geometry). The canvas is the document's size in pixels."""
+    cubic Path; a path element's contours share one ShapeGroup; filled paths are closed (the repeated first point
+    dropped); stroke widths are halved (DiffVG's half-width); opacities are folded into the colours' alpha;
+    gradients become Linear/RadialGradient (their transforms applied to the geometry). Coordinates and the canvas
+    are in the viewBox's user units (its origin ignored), as DiffVG's parser gives them."""
     scene = _ext.read_svg(str(filename))
-    points = scene.points().to(torch.float32)
+    k, (ox, oy), canvas_w, canvas_h = _user_units(str(filename), scene)
+    offset = torch.tensor([ox, oy], dtype=torch.float32)
+    points = scene.points().to(torch.float32) * k + offset
     shapes, groups = [], []
     at = 0
     for p in scene.paths():
         ids = []
-        half = torch.tensor(p["stroke_width"] / 2.0)
+        half = torch.tensor(p["stroke_width"] * k / 2.0)
+        filled = p["fill"]["kind"] != "none"
         for count, closed in p["contours"]:
             pts = points[at:at + count]
             at += count
             if count < 4:
                 continue
             ids.append(len(shapes))
-            shapes.append(_segments_to_path(pts, closed, half))
+            shapes.append(_segments_to_path(pts, closed or filled, half))
         if not ids:
             continue
 
@@ -410,15 +447,17 @@ def svg_to_scene(filename):
                 stops[:, 3] *= fade
                 offsets = torch.tensor(paint["offsets"], dtype=torch.float32)
                 if paint["type"] == "linear":
-                    return LinearGradient(torch.tensor(paint["begin"]), torch.tensor(paint["end"]), offsets, stops)
-                return RadialGradient(torch.tensor(paint["center"]), torch.tensor(paint["radius"]), offsets, stops)
+                    return LinearGradient(torch.tensor(paint["begin"]) * k + offset, torch.tensor(paint["end"]) * k + offset,
+                                          offsets, stops)
+                return RadialGradient(torch.tensor(paint["center"]) * k + offset, torch.tensor(paint["radius"]) * k,
+                                      offsets, stops)
             r, g, b, a = paint["color"]
             return torch.tensor([r, g, b, a * fade])
 
         groups.append(ShapeGroup(torch.tensor(ids, dtype=torch.int32), color(p["fill"]),
                                  use_even_odd_rule=p["fill_rule"] == "evenodd", stroke_color=color(p["stroke"]),
                                  id=p["id"]))
-    return int(round(scene.width)), int(round(scene.height)), shapes, groups
+    return canvas_w, canvas_h, shapes, groups
 
 
 def _color_attr(c):

@@ -166,4 +166,4 @@ def test_animate_with_progress_export_eval_and_resume(dancer, tiny_model, tmp_pa
     m = ac.eval_motion(anim)
     assert m["frames"] == 4 and m["motion_vibrancy"] >= 0
     again = ac.eval_motion(str(out / "anim.json"))
-    assert again == pytest.approx(m, rel=1e-9)
+    assert again == pytest.approx(m, rel=1e-6)

@@ -112,6 +112,26 @@ def test_even_odd_holes_and_transforms():
     assert moved[16, 12, 3] == 0 and moved[16, 24, 3] == 1
 
 
+def test_a_groups_stroke_is_painted_under_its_fill_as_in_diffvg():
+    rect = pydiffvg.Rect(p_min=torch.tensor([8.0, 8.0]), p_max=torch.tensor([24.0, 24.0]), stroke_width=torch.tensor(2.0))
+    g = pydiffvg.ShapeGroup(torch.tensor([0]), torch.tensor([0.0, 0.0, 1.0, 1.0]),
+                            stroke_color=torch.tensor([1.0, 0.0, 0.0, 1.0]))
+    img = render(32, 32, [rect], [g])
+    assert torch.allclose(img[16, 9], torch.tensor([0.0, 0.0, 1.0, 1.0]))   # inside the edge: the fill covers the stroke
+    assert torch.allclose(img[16, 6], torch.tensor([1.0, 0.0, 0.0, 1.0]))   # outside: the stroke's outer half
+
+
+def test_svg_to_scene_uses_user_units_and_closes_filled_paths(tmp_path):
+    f = tmp_path / "pt.svg"
+    f.write_text("<svg xmlns='http://www.w3.org/2000/svg' width='150pt' height='75pt'>"
+                 "<path d='M 10 10 L 100 10 L 100 60' fill='#00f' stroke='#000' stroke-width='4'/></svg>")
+    w, h, shapes, groups = pydiffvg.svg_to_scene(str(f))
+    assert (w, h) == (150, 75)  # units stripped, as DiffVG does
+    assert torch.allclose(shapes[0].points[0], torch.tensor([10.0, 10.0]), atol=1e-4)
+    assert shapes[0].is_closed  # filled: closed
+    assert abs(float(shapes[0].stroke_width) - 2.0) < 1e-5  # the half-width, in user units
+
+
 def test_unsupported_features_raise_clearly():
     with pytest.raises(NotImplementedError, match="sdf"):
         pydiffvg.RenderFunction.serialize_scene(8, 8, [], [], output_type=pydiffvg.OutputType.sdf)
@@ -123,7 +143,7 @@ def test_unsupported_features_raise_clearly():
 
 def test_svg_to_scene_matches_our_render_and_save_svg_round_trips(dancer, tmp_path):
     w, h, shapes, groups = pydiffvg.svg_to_scene(dancer)
-    assert (w, h) == (256, 256)
+    assert (w, h) == (512, 512)  # DiffVG's canvas: the viewBox size (the document is 256 px)
     img = render(w, h, shapes, groups)
     ref = ac.render(ac.read_svg(dancer), w, h)
     ref_white = ref[..., :3] + (1 - ref[..., 3:4])

@@ -3,6 +3,7 @@
 #include <sys/wait.h>
 
 #include <array>
+#include <csignal>
 #include <cstdio>
 #include <cstdlib>
 #include <memory>
@@ -71,10 +72,17 @@ std::string submit_sbatch(const std::string& script_path) {
 }
 
 bool request_requeue() {
+  // An array task is ARRAYID_TASKID: a task's own SLURM_JOB_ID can equal the array's id, and requeueing that
+  // would requeue every task of the array.
+  const char* array = std::getenv("SLURM_ARRAY_JOB_ID");
+  const char* task = std::getenv("SLURM_ARRAY_TASK_ID");
   const char* job = std::getenv("SLURM_JOB_ID");
-  if (!job || !*job) return false;
-  const auto [code, out] = run_capture("scontrol requeue " + shell_quote(job));
-  if (code != 0) std::fprintf(stderr, "batch: scontrol requeue %s failed: %s\n", job, out.c_str());
+  std::string id = array && *array && task && *task ? std::string(array) + "_" + task : job ? std::string(job) : "";
+  if (id.empty()) return false;
+  // Slurm answers a requeue of a running job with TERM (then KILL): the checkpoint is written already.
+  std::signal(SIGTERM, SIG_IGN);
+  const auto [code, out] = run_capture("scontrol requeue " + shell_quote(id));
+  if (code != 0) std::fprintf(stderr, "batch: scontrol requeue %s failed: %s\n", id.c_str(), out.c_str());
   return code == 0;
 }
 

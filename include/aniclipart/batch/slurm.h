@@ -29,8 +29,8 @@ std::string sbatch_script(const SlurmOptions& options, int items);
 /// sbatch's own message when it fails (no sbatch on PATH, no cluster, a bad option).
 std::string submit_sbatch(const std::string& script_path);
 
-/// Asks Slurm to requeue this task (`scontrol requeue $SLURM_JOB_ID`) after a checkpoint; false when not
-/// running under Slurm or scontrol refused.
+/// Asks Slurm to requeue this task after a checkpoint (`scontrol requeue ARRAYID_TASKID`, or SLURM_JOB_ID outside
+/// an array), ignoring the TERM Slurm sends back; false when not running under Slurm or scontrol refused.
 bool request_requeue();
 
 /// Quotes one argument for a POSIX shell.
