@@ -209,3 +209,14 @@ def test_the_examples_run(dancer, tiny_model, tmp_path):
         assert out.returncode == 0, (argv, out.stdout[-2000:], out.stderr[-2000:])
     assert (tmp_path / "opt" / "final.png").exists() and (tmp_path / "pose" / "posed.svg").exists()
     assert (tmp_path / "anim" / "animation.html").exists()
+
+
+def test_edges_on_whole_pixels_get_their_gradient():
+    # An axis-aligned rectangle at integer corners: every edge lies on a pixel boundary.
+    a = torch.tensor([4.0, 4.0], requires_grad=True)
+    b = torch.tensor([20.0, 24.0], requires_grad=True)
+    g = [pydiffvg.ShapeGroup(torch.tensor([0]), torch.tensor([1.0, 0.0, 0.0, 0.5]))]
+    img = render(32, 32, [pydiffvg.Rect(a, b)], g)
+    img[..., 3].sum().backward()  # = 0.5 · area: ∂/∂p_max = 0.5 · (height, width)
+    assert torch.allclose(b.grad, torch.tensor([10.0, 8.0]), atol=1e-4)
+    assert torch.allclose(a.grad, torch.tensor([-10.0, -8.0]), atol=1e-4)

@@ -130,7 +130,8 @@ ANICLIPART_HD inline void coverage_and_slope(T wbar, bool evenodd, T& alpha, T& 
   if (evenodd)
     slope = (std::fmod(wbar * sgn, T(2)) > T(1) ? T(-1) : T(1)) * sgn;
   else
-    slope = wbar * sgn < T(1) ? sgn : T(0);
+    slope = wbar * sgn <= T(1) ? sgn : T(0);  // at exactly 1, the one-sided slope from inside (an edge on
+                                              // the pixel's border still moves its coverage)
 }
 
 /// Prefix sum of one accumulated row in place: afterwards row[c] is W̄ of pixel (x0 + c, y0 + r).
@@ -158,7 +159,8 @@ namespace aniclipart::raster {
 /// coverage of any cell (left of the grid the cover is clamped, elsewhere it is dropped).
 /// Horizontal edges are visited too (their motion changes the area even though they add no cover).
 template <typename T, typename Visit>
-ANICLIPART_HD inline void walk_edge_cells(const CoverageGrid<T>& g, T ax, T ay, T bx, T by, Visit&& visit) {
+ANICLIPART_HD inline void walk_edge_cells(const CoverageGrid<T>& g, T ax, T ay, T bx, T by, Visit&& visit,
+                                          int shift_x = 0, int shift_y = 0) {
   ax -= T(g.x0);
   bx -= T(g.x0);
   ay -= T(g.y0);
@@ -195,8 +197,8 @@ ANICLIPART_HD inline void walk_edge_cells(const CoverageGrid<T>& g, T ax, T ay, 
     if (s_next > s_hi) s_next = s_hi;
     if (s_next > s) {
       const T sm = (s + s_next) * T(0.5);
-      const int cx = static_cast<int>(std::floor(ax + dx * sm));
-      const int cy = static_cast<int>(std::floor(ay + dy * sm));
+      const int cx = static_cast<int>(std::floor(ax + dx * sm)) + shift_x;
+      const int cy = static_cast<int>(std::floor(ay + dy * sm)) + shift_y;
       if (cx >= 0 && cx < g.w && cy >= 0 && cy < g.h) visit(cx, cy, s, s_next);
     }
     if (sx <= sy) next_x += T(step_x);
@@ -214,14 +216,31 @@ template <typename T>
 ANICLIPART_HD inline void edge_vertex_gradients(const CoverageGrid<T>& g, const T* gw, double ax, double ay,
                                                 double bx, double by, double grad[4]) {
   const double nx = -(by - ay), ny = (bx - ax);
-  double ga = 0, gb = 0;
-  walk_edge_cells<T>(g, T(ax), T(ay), T(bx), T(by), [&](int cx, int cy, T s0, T s1) {
-    const double gq = static_cast<double>(gw[static_cast<long>(cy) * (g.w + 1) + cx]);
-    if (gq == 0) return;
-    const double q1 = 0.5 * (double(s1) * s1 - double(s0) * s0);
-    ga += gq * ((double(s1) - s0) - q1);
-    gb += gq * q1;
-  });
+  auto walk = [&](int shift_x, int shift_y, double& ga, double& gb) {
+    ga = gb = 0;
+    walk_edge_cells<T>(
+        g, T(ax), T(ay), T(bx), T(by),
+        [&](int cx, int cy, T s0, T s1) {
+          const double gq = static_cast<double>(gw[static_cast<long>(cy) * (g.w + 1) + cx]);
+          if (gq == 0) return;
+          const double q1 = 0.5 * (double(s1) * s1 - double(s0) * s0);
+          ga += gq * ((double(s1) - s0) - q1);
+          gb += gq * q1;
+        },
+        shift_x, shift_y);
+  };
+  double ga, gb;
+  walk(0, 0, ga, gb);
+  // An axis-aligned edge exactly on a grid line borders two cells; the walk visits the one after the line.
+  // The derivative there is one-sided: take it from the covered cell (the other has no coverage to change
+  // from, or its slope is zero), so that edges at whole-pixel positions still get their gradient.
+  const bool on_x = ax == bx && ax == std::floor(ax), on_y = ay == by && ay == std::floor(ay);
+  if (on_x || on_y) {
+    double ga2, gb2;
+    walk(on_x ? -1 : 0, on_y ? -1 : 0, ga2, gb2);
+    if (ga == 0 && gb == 0) ga = ga2, gb = gb2;
+    else if (ga2 != 0 || gb2 != 0) ga = 0.5 * (ga + ga2), gb = 0.5 * (gb + gb2);
+  }
   grad[0] += ga * nx, grad[1] += ga * ny;
   grad[2] += gb * nx, grad[3] += gb * ny;
 }
