@@ -14,14 +14,13 @@ RGBA of float32, a render size other than the canvas size scales the scene.
 
 Differences, by design: coverage is exact (an exact box filter of radius 0.5), so the sample counts and the
 seed are accepted and change nothing; gradients reach the shapes' points (and circle centres and radii,
-rect corners, through the shape-to-canvas matrix) and the fill and stroke colours. Not supported, with a
-clear error: the SDF output, prefiltering, eval_positions, filters other than the box of radius 0.5,
-per-point stroke widths. Stroke widths and gradient stops are used as given but are constants for autograd
-(a warning says so once when they require grad).
+rect corners, through the shape-to-canvas matrix) and the fill and stroke colours exactly; stroke widths and
+gradient parameters (stops, offsets, end points) get theirs from central differences of exact renders (two
+renders per scalar, only for the tensors that require grad). Not supported, with a clear error: the SDF output,
+prefiltering, eval_positions, filters other than the box of radius 0.5, per-point stroke widths.
 """
 import math
 import time
-import warnings
 from enum import IntEnum
 
 import torch
@@ -266,15 +265,6 @@ def _paint(color, scale_x, scale_y):
     return {"kind": "solid"}, _t(color).reshape(4)
 
 
-_warned = set()
-
-
-def _warn_once(key, message):
-    if key not in _warned:
-        _warned.add(key)
-        warnings.warn(message, stacklevel=3)
-
-
 class _SerializedScene:
     """What serialize_scene returns (one object: RenderFunction.apply accepts it back as *args)."""
 
@@ -307,61 +297,119 @@ class RenderFunction:
             raise ValueError("RenderFunction.apply: pass the list serialize_scene returned, unpacked (*scene_args)")
         t0 = time.perf_counter()
         s = args[0]
-        sx, sy = width / s.canvas_width, height / s.canvas_height
-        scale = torch.tensor([sx, sy], dtype=torch.float32)
-        specs, points, colors = [], [], []
-        for g in s.shape_groups:
-            m = g.shape_to_canvas.to(torch.float32) if isinstance(g.shape_to_canvas, torch.Tensor) else torch.eye(3)
-            contours = []
-            for i in g.shape_ids.tolist():
-                shape = s.shapes[i]
-                pts, closed = _shape_contour(shape)
-                pts = pts.to(torch.float32)
-                if not torch.equal(m, torch.eye(3)):
-                    h = torch.cat([pts, torch.ones(pts.shape[0], 1)], 1) @ m.t()
-                    pts = h[:, :2] / h[:, 2:3]
-                contours.append((pts * scale, closed, shape))
-            # DiffVG paints a group's strokes under its fill (only their outer half shows).
-            stroke_spec, stroke_row = _paint(g.stroke_color, sx, sy)
-            if stroke_spec is not None:
-                for pts, closed, shape in contours:
-                    w = shape.stroke_width
-                    if isinstance(w, torch.Tensor) and w.requires_grad:
-                        _warn_once("width", "aniclipart.pydiffvg: stroke widths are constants for autograd")
-                    full = 2.0 * float(w) * math.sqrt(abs(sx * sy))  # DiffVG's width is the half-width
-                    if full <= 0:
-                        continue
-                    specs.append({"contours": [(pts.shape[0], closed)], "stroke": stroke_spec, "stroke_width": full,
-                                  "join": "round", "cap": "round", "id": g.id})
-                    points.append(pts)
-                    colors.append(stroke_row)
-            fill_spec, fill_row = _paint(g.fill_color, sx, sy)
-            if fill_spec is not None:
-                if isinstance(g.fill_color, (LinearGradient, RadialGradient)) and g.fill_color.stop_colors.requires_grad:
-                    _warn_once("stops", "aniclipart.pydiffvg: gradient stops are constants for autograd")
-                specs.append({"contours": [(c[0].shape[0], c[1]) for c in contours], "fill": fill_spec,
-                              "fill_rule": "evenodd" if g.use_even_odd_rule else "nonzero", "id": g.id})
-                points += [c[0] for c in contours]
-                colors.append(fill_row)
-        device = get_device()
-        if specs:
-            scene = _ext.scene_from_specs(float(width), float(height), specs)
-            layout = _ext.Layout(scene, int(width), int(height))
-            pts = torch.cat(points, 0).to(device=device, dtype=torch.float32)
-            col = torch.stack([c.to(torch.float32) for c in colors]).to(device)
-            img = _ext.rasterize(layout, pts, col)  # [H, W, 4] premultiplied
-        else:
-            img = torch.zeros(int(height), int(width), 4, device=device)
-        if background_image is not None:
-            bg = background_image.to(device=device, dtype=torch.float32)
-            bgp = torch.cat([bg[..., :3] * bg[..., 3:4], bg[..., 3:4]], -1)
-            img = img + bgp * (1 - img[..., 3:4])
-        alpha = img[..., 3:4]
-        rgb = torch.where(alpha > 1e-6, img[..., :3] / alpha.clamp_min(1e-6), torch.zeros_like(img[..., :3]))
-        out = torch.cat([rgb, alpha], -1)
+        out = _render(width, height, s, background_image)
+        # Stroke widths and gradient parameters are constants of the rasterizer: their gradients come from central
+        # differences of exact renders, when they ask for one.
+        params = _fd_parameters(s) if torch.is_grad_enabled() else []
+        if params:
+            def again():
+                with torch.no_grad():
+                    return _render(width, height, s, background_image)
+            out = _FiniteDifferences.apply(out, again, [h for _, h in params], *[p for p, _ in params])
         if _print_timing:
             print(f"aniclipart.pydiffvg: render {width}x{height}: {(time.perf_counter() - t0) * 1000:.2f} ms")
         return out
+
+
+def _fd_parameters(s):
+    """(tensor, step) of every stroke width and gradient parameter that requires grad."""
+    out, seen = [], set()
+
+    def add(t, h):
+        if isinstance(t, torch.Tensor) and t.requires_grad and id(t) not in seen:
+            seen.add(id(t))
+            out.append((t, h))
+
+    for g in s.shape_groups:
+        for c in (g.fill_color, g.stroke_color):
+            if isinstance(c, LinearGradient):
+                add(c.begin, 0.05), add(c.end, 0.05)
+            if isinstance(c, RadialGradient):
+                add(c.center, 0.05), add(c.radius, 0.05)
+            if isinstance(c, (LinearGradient, RadialGradient)):
+                add(c.offsets, 1e-3), add(c.stop_colors, 1e-3)
+        if g.stroke_color is not None:
+            for i in g.shape_ids.tolist():
+                add(s.shapes[i].stroke_width, 0.02)
+    return out
+
+
+class _FiniteDifferences(torch.autograd.Function):
+    """Identity on the image; its backward gives each listed parameter ∂L/∂θ = Σ grad · (I(θ + h) − I(θ − h)) / 2h."""
+
+    @staticmethod
+    def forward(ctx, image, render, steps, *params):
+        ctx.render, ctx.steps, ctx.params = render, steps, params
+        return image.clone()
+
+    @staticmethod
+    def backward(ctx, grad):
+        grads = []
+        for p, h in zip(ctx.params, ctx.steps):
+            g = torch.zeros_like(p)
+            flat, gflat = p.data.view(-1), g.view(-1)
+            for i in range(flat.numel()):
+                old = flat[i].item()
+                flat[i] = old + h
+                plus = ctx.render()
+                flat[i] = old - h
+                minus = ctx.render()
+                flat[i] = old
+                gflat[i] = ((plus - minus) * grad).sum() / (2 * h)
+            grads.append(g)
+        return (grad, None, None, *grads)
+
+
+def _render(width, height, s, background_image):
+    """The straight [H, W, 4] image of a serialized scene (differentiable w.r.t. points and colours)."""
+    sx, sy = width / s.canvas_width, height / s.canvas_height
+    scale = torch.tensor([sx, sy], dtype=torch.float32)
+    specs, points, colors = [], [], []
+    for g in s.shape_groups:
+        m = g.shape_to_canvas.to(torch.float32) if isinstance(g.shape_to_canvas, torch.Tensor) else torch.eye(3)
+        contours = []
+        for i in g.shape_ids.tolist():
+            shape = s.shapes[i]
+            pts, closed = _shape_contour(shape)
+            pts = pts.to(torch.float32)
+            if not torch.equal(m, torch.eye(3)):
+                h = torch.cat([pts, torch.ones(pts.shape[0], 1)], 1) @ m.t()
+                pts = h[:, :2] / h[:, 2:3]
+            contours.append((pts * scale, closed, shape))
+        # DiffVG paints a group's strokes under its fill (only their outer half shows).
+        stroke_spec, stroke_row = _paint(g.stroke_color, sx, sy)
+        if stroke_spec is not None:
+            for pts, closed, shape in contours:
+                w = shape.stroke_width
+                full = 2.0 * float(w) * math.sqrt(abs(sx * sy))  # DiffVG's width is the half-width
+                if full <= 0:
+                    continue
+                specs.append({"contours": [(pts.shape[0], closed)], "stroke": stroke_spec, "stroke_width": full,
+                              "join": "round", "cap": "round", "id": g.id})
+                points.append(pts)
+                colors.append(stroke_row)
+        fill_spec, fill_row = _paint(g.fill_color, sx, sy)
+        if fill_spec is not None:
+            specs.append({"contours": [(c[0].shape[0], c[1]) for c in contours], "fill": fill_spec,
+                          "fill_rule": "evenodd" if g.use_even_odd_rule else "nonzero", "id": g.id})
+            points += [c[0] for c in contours]
+            colors.append(fill_row)
+    device = get_device()
+    if specs:
+        scene = _ext.scene_from_specs(float(width), float(height), specs)
+        layout = _ext.Layout(scene, int(width), int(height))
+        pts = torch.cat(points, 0).to(device=device, dtype=torch.float32)
+        col = torch.stack([c.to(torch.float32) for c in colors]).to(device)
+        img = _ext.rasterize(layout, pts, col)  # [H, W, 4] premultiplied
+    else:
+        img = torch.zeros(int(height), int(width), 4, device=device)
+    if background_image is not None:
+        bg = background_image.to(device=device, dtype=torch.float32)
+        bgp = torch.cat([bg[..., :3] * bg[..., 3:4], bg[..., 3:4]], -1)
+        img = img + bgp * (1 - img[..., 3:4])
+    alpha = img[..., 3:4]
+    rgb = torch.where(alpha > 1e-6, img[..., :3] / alpha.clamp_min(1e-6), torch.zeros_like(img[..., :3]))
+    return torch.cat([rgb, alpha], -1)
 
 
 # --------------------------------------------------------------------------------------------- SVG files

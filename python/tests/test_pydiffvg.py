@@ -220,3 +220,28 @@ def test_edges_on_whole_pixels_get_their_gradient():
     img[..., 3].sum().backward()  # = 0.5 · area: ∂/∂p_max = 0.5 · (height, width)
     assert torch.allclose(b.grad, torch.tensor([10.0, 8.0]), atol=1e-4)
     assert torch.allclose(a.grad, torch.tensor([-10.0, -8.0]), atol=1e-4)
+
+
+def test_stroke_width_gradient():
+    # A horizontal round-capped line of length L, half-width w: area 2wL + πw², ∂area/∂w = 2L + 2πw.
+    w = torch.tensor(2.0, requires_grad=True)
+    line = pydiffvg.Path(torch.tensor([0]), torch.tensor([[4.3, 16.4], [27.7, 16.4]]), False, stroke_width=w)
+    g = [pydiffvg.ShapeGroup(torch.tensor([0]), None, stroke_color=torch.tensor([0.0, 0.0, 0.0, 1.0]))]
+    img = render(32, 32, [line], g)
+    assert abs(img[..., 3].sum().item() - (2 * 2.0 * 23.4 + 3.14159265 * 4)) < 0.3
+    img[..., 3].sum().backward()
+    want = 2 * 23.4 + 2 * 3.14159265 * 2.0
+    assert abs(w.grad.item() - want) < 0.02 * want, (w.grad.item(), want)
+
+
+def test_gradient_stop_gradients():
+    # A linear gradient across a canvas-filling rect: red(x) = r0 (1 − t) + r1 t at pixel centres, t = (x + ½)/32.
+    stops = torch.tensor([[1.0, 0.0, 0.0, 1.0], [0.0, 0.0, 1.0, 1.0]], requires_grad=True)
+    grad_paint = pydiffvg.LinearGradient(torch.tensor([0.0, 0.0]), torch.tensor([32.0, 0.0]), torch.tensor([0.0, 1.0]), stops)
+    rect = pydiffvg.Rect(p_min=torch.tensor([0.0, 0.0]), p_max=torch.tensor([32.0, 32.0]))
+    img = render(32, 32, [rect], [pydiffvg.ShapeGroup(torch.tensor([0]), grad_paint)])
+    assert img[5, 0, 0] > 0.9 and img[5, 31, 2] > 0.9
+    img[..., 0].sum().backward()
+    assert abs(stops.grad[0, 0].item() - 512.0) < 1.0, stops.grad   # Σ (1 − t) over 32 × 32 pixels
+    assert abs(stops.grad[1, 0].item() - 512.0) < 1.0, stops.grad
+    assert abs(stops.grad[0, 2].item()) < 1e-3                       # blue does not reach the red channel
