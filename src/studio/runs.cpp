@@ -401,6 +401,7 @@ void RunManager::execute(Run& run) {
   animate::RunControl control;
   control.progress = false;
   control.handle_signals = false;  // the studio command owns SIGINT/SIGTERM (server.stop() stops the run)
+  control.models = &models_;       // one model load serves every run
   control.should_stop = [&] { return run.stop_requested.load() || shutdown_.load(); };
   control.on_step = [&](const animate::StepReport& r, const animate::AnimationOptimizer&) {
     std::lock_guard<std::mutex> lock(mu_);

@@ -16,6 +16,7 @@
 #include <thread>
 #include <vector>
 
+#include "aniclipart/animate/run.h"
 #include "aniclipart/studio/studio.h"
 #include "studio/projects.h"
 #include "studio/workspace.h"
@@ -86,6 +87,7 @@ class RunManager {
   uint64_t seq_ = 0;
   std::atomic<bool> shutdown_{false};
   std::mutex export_mu_;
+  animate::GuidanceCache models_;  // the worker's runs share the loaded model (only the worker uses it)
   std::thread worker_;
 };
 
