@@ -42,14 +42,16 @@ m::TextToVideoPipeline real_random_pipeline() {
   return p;
 }
 
-// One SDS step with forward + backward to the frames [F, px, px, 3]; per-phase means as counters.
-void run_step(benchmark::State& state, g::VideoSDS& sds, int64_t frames, int64_t px) {
+// One SDS step (video or image) with forward + backward to the frames [F, px, px, 3]; per-phase means as
+// counters (`augment_name`: what the first phase is called for this loss).
+template <typename SDS, typename Trace>
+void run_sds_step(benchmark::State& state, SDS& sds, int64_t frames, int64_t px, const char* augment_name) {
   const at::Tensor base = at::rand({frames, px, px, 3});
   double aug = 0, enc = 0, unet = 0, bwd = 0;
   int64_t step = 0;
   for (auto _ : state) {
     at::Tensor x = base.clone().requires_grad_(true);
-    g::SDSTrace trace;
+    Trace trace;
     trace.time_phases = true;
     const g::SDSStep s = sds.step(x, at::detail::createCPUGenerator(1000 + step++), &trace);
     const auto t0 = std::chrono::steady_clock::now();
@@ -61,12 +63,16 @@ void run_step(benchmark::State& state, g::VideoSDS& sds, int64_t frames, int64_t
     benchmark::DoNotOptimize(x.grad().data_ptr());
   }
   const double n = static_cast<double>(step);
-  state.counters["augment_ms"] = aug / n;
+  state.counters[augment_name] = aug / n;
   state.counters["vae_encode_fwd_ms"] = enc / n;
   state.counters["unet_cfg_ms"] = unet / n;
   state.counters["vae_backward_ms"] = bwd / n;
   state.counters["peak_rss_MiB"] = peak_rss_mib();
   state.counters["threads"] = at::get_num_threads();
+}
+
+void run_step(benchmark::State& state, g::VideoSDS& sds, int64_t frames, int64_t px) {
+  run_sds_step<g::VideoSDS, g::SDSTrace>(state, sds, frames, px, "augment_ms");
 }
 
 g::VideoSDS& tiny_sds() {
@@ -114,29 +120,7 @@ m::TextToImagePipeline sd15_random_pipeline() {
 
 // One image-SDS step + backward on `frames` renders of px² (resized to the options' image size).
 void run_image_step(benchmark::State& state, g::ImageSDS& sds, int64_t frames, int64_t px) {
-  const at::Tensor base = at::rand({frames, px, px, 3});
-  double aug = 0, enc = 0, unet = 0, bwd = 0;
-  int64_t step = 0;
-  for (auto _ : state) {
-    at::Tensor x = base.clone().requires_grad_(true);
-    g::ImageSDSTrace trace;
-    trace.time_phases = true;
-    const g::SDSStep s = sds.step(x, at::detail::createCPUGenerator(1000 + step++), &trace);
-    const auto t0 = std::chrono::steady_clock::now();
-    s.loss.backward();
-    bwd += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-    aug += trace.augment_ms;
-    enc += trace.encode_ms;
-    unet += trace.unet_ms;
-    benchmark::DoNotOptimize(x.grad().data_ptr());
-  }
-  const double n = static_cast<double>(step);
-  state.counters["augment_resize_ms"] = aug / n;
-  state.counters["vae_encode_fwd_ms"] = enc / n;
-  state.counters["unet_cfg_ms"] = unet / n;
-  state.counters["vae_backward_ms"] = bwd / n;
-  state.counters["peak_rss_MiB"] = peak_rss_mib();
-  state.counters["threads"] = at::get_num_threads();
+  run_sds_step<g::ImageSDS, g::ImageSDSTrace>(state, sds, frames, px, "augment_resize_ms");
 }
 
 // The tiny-sd fixture: 6 unique poses (the default 24 frames, 2 loops) at 64² → 8² latents.

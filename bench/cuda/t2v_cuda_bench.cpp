@@ -206,6 +206,39 @@ void run_dtype(const Args& a, const at::Device& device, const std::string& name,
 
 
 #if defined(T2V_BENCH_SDS)
+// Mean milliseconds per phase of one SDS step + backward (video or image), after the warm-up steps.
+struct StepTimes {
+  double total = 0, augment = 0, encode = 0, unet = 0, backward = 0;
+};
+
+template <typename Trace, typename SDS>
+StepTimes time_sds_steps(SDS& sds, const at::Tensor& base, const Args& a, const at::Device& device) {
+  StepTimes t;
+  int64_t counted = 0;
+  for (int64_t i = 0; i < a.warmup + a.iters; ++i) {
+    at::Tensor x = base.clone().requires_grad_(true);
+    Trace trace;
+    trace.time_phases = true;
+    sync(device);
+    const auto t0 = std::chrono::steady_clock::now();
+    const auto s = sds.step(x, at::detail::createCPUGenerator(static_cast<uint64_t>(1000 + i)), &trace);
+    const auto t1 = std::chrono::steady_clock::now();
+    s.loss.backward();
+    sync(device);
+    const auto t2 = std::chrono::steady_clock::now();
+    if (i < a.warmup) continue;
+    t.augment += trace.augment_ms;
+    t.encode += trace.encode_ms;
+    t.unet += trace.unet_ms;
+    t.backward += std::chrono::duration<double, std::milli>(t2 - t1).count();
+    t.total += std::chrono::duration<double, std::milli>(t2 - t0).count();
+    ++counted;
+  }
+  const double n = static_cast<double>(std::max<int64_t>(counted, 1));
+  t.total /= n, t.augment /= n, t.encode /= n, t.unet /= n, t.backward /= n;
+  return t;
+}
+
 // guidance::VideoSDS step + backward at the configured architecture with random weights.
 void run_sds(const Args& a, const at::Device& device, const std::string& name, at::ScalarType dtype) {
   const auto opts = at::TensorOptions().device(device).dtype(dtype);
@@ -223,34 +256,13 @@ void run_sds(const Args& a, const at::Device& device, const std::string& name, a
     aniclipart::guidance::SDSOptions o;  // the official settings: s = 50, t ∈ [50, 948], augmentation on
     o.checkpoint_encoder = checkpoint;
     aniclipart::guidance::VideoSDS sds(p, text, o);
-    double aug = 0, enc = 0, unet = 0, bwd = 0, total = 0;
-    int64_t counted = 0;
     reset_peak(device);
-    for (int64_t i = 0; i < a.warmup + a.iters; ++i) {
-      at::Tensor x = base.clone().requires_grad_(true);
-      aniclipart::guidance::SDSTrace trace;
-      trace.time_phases = true;
-      sync(device);
-      const auto t0 = std::chrono::steady_clock::now();
-      const auto s = sds.step(x, at::detail::createCPUGenerator(static_cast<uint64_t>(1000 + i)), &trace);
-      const auto t1 = std::chrono::steady_clock::now();
-      s.loss.backward();
-      sync(device);
-      const auto t2 = std::chrono::steady_clock::now();
-      if (i < a.warmup) continue;
-      aug += trace.augment_ms;
-      enc += trace.encode_ms;
-      unet += trace.unet_ms;
-      bwd += std::chrono::duration<double, std::milli>(t2 - t1).count();
-      total += std::chrono::duration<double, std::milli>(t2 - t0).count();
-      ++counted;
-    }
-    const double n = static_cast<double>(counted);
+    const StepTimes t = time_sds_steps<aniclipart::guidance::SDSTrace>(sds, base, a, device);
     std::printf("%s  VideoSDS step + backward (%lld frames %lldx%lld, CFG 50, augmentation on, checkpointing %s): "
                 "%.1f ms/step = augment %.1f + VAE encode fwd %.1f + UNet x2 %.1f + VAE backward %.1f; peak %s\n",
                 name.c_str(), static_cast<long long>(a.frames), static_cast<long long>(px),
-                static_cast<long long>(px), checkpoint ? "on" : "off", total / n, aug / n, enc / n, unet / n,
-                bwd / n, peak_text(peak_gib(device)).c_str());
+                static_cast<long long>(px), checkpoint ? "on" : "off", t.total, t.augment, t.encode, t.unet,
+                t.backward, peak_text(peak_gib(device)).c_str());
   }
 }
 
@@ -272,35 +284,14 @@ void run_image_sds(const Args& a, const at::Device& device, const std::string& n
     o.image_size = a.image_size;
     o.checkpoint_encoder = checkpoint;
     aniclipart::guidance::ImageSDS sds(p, text, o);
-    double aug = 0, enc = 0, unet = 0, bwd = 0, total = 0;
-    int64_t counted = 0;
     reset_peak(device);
-    for (int64_t i = 0; i < a.warmup + a.iters; ++i) {
-      at::Tensor x = base.clone().requires_grad_(true);
-      aniclipart::guidance::ImageSDSTrace trace;
-      trace.time_phases = true;
-      sync(device);
-      const auto t0 = std::chrono::steady_clock::now();
-      const auto s = sds.step(x, at::detail::createCPUGenerator(static_cast<uint64_t>(1000 + i)), &trace);
-      const auto t1 = std::chrono::steady_clock::now();
-      s.loss.backward();
-      sync(device);
-      const auto t2 = std::chrono::steady_clock::now();
-      if (i < a.warmup) continue;
-      aug += trace.augment_ms;
-      enc += trace.encode_ms;
-      unet += trace.unet_ms;
-      bwd += std::chrono::duration<double, std::milli>(t2 - t1).count();
-      total += std::chrono::duration<double, std::milli>(t2 - t0).count();
-      ++counted;
-    }
-    const double n = static_cast<double>(counted);
+    const StepTimes t = time_sds_steps<aniclipart::guidance::ImageSDSTrace>(sds, base, a, device);
     std::printf("%s  ImageSDS step + backward (SD 1.5 UNet2D, %lld frames %lldx%lld -> %lldx%lld, CFG 100, "
                 "checkpointing %s): %.1f ms/step = augment+resize %.1f + VAE encode fwd %.1f + UNet x2 %.1f + VAE "
                 "backward %.1f; peak %s\n",
                 name.c_str(), static_cast<long long>(a.image_frames), static_cast<long long>(px),
                 static_cast<long long>(px), static_cast<long long>(a.image_size), static_cast<long long>(a.image_size),
-                checkpoint ? "on" : "off", total / n, aug / n, enc / n, unet / n, bwd / n,
+                checkpoint ? "on" : "off", t.total, t.augment, t.encode, t.unet, t.backward,
                 peak_text(peak_gib(device)).c_str());
   }
 }

@@ -262,6 +262,32 @@ std::string model_key(const std::string& dir, const AnimateOptions& o) {
   return str_cat(dir, "|", o.variant, "|", o.device, "|", effective_dtype(o));
 }
 
+// The pipeline in `dir`: from the cache when it holds it (a copy that shares the weights), else loaded (and
+// kept when there is a cache).
+template <typename Pipeline>
+Pipeline cached_pipeline(std::map<std::string, std::shared_ptr<Pipeline>>* cache, const std::string& dir,
+                         const AnimateOptions& o, const models::ModelOptions& mo) {
+  std::shared_ptr<Pipeline> p = cache ? (*cache)[model_key(dir, o)] : nullptr;
+  if (!p) {
+    p = std::make_shared<Pipeline>(Pipeline::load(dir, mo, o.variant));
+    if (cache) (*cache)[model_key(dir, o)] = p;
+  }
+  return *p;
+}
+
+// The guidance function of an SDS loss (video or image): its step's loss, timestep and gradient norm.
+template <typename SDS>
+GuidanceFn sds_guidance(std::shared_ptr<SDS> sds, at::Tensor pick = {}) {
+  return [sds, pick](const at::Tensor& frames, at::Generator gen) {
+    const guidance::SDSStep s = sds->step(pick.defined() ? frames.index_select(0, pick.to(frames.device())) : frames, gen);
+    GuidanceTerms t;
+    t.loss = s.loss;
+    t.t = s.t;
+    t.grad_norm = s.grad_norm;
+    return t;
+  };
+}
+
 GuidanceFn make_guidance(const AnimateOptions& o, GuidanceCache::Impl* cache) {
   models::ModelOptions mo;
   mo.device = run_device(o);
@@ -281,14 +307,8 @@ GuidanceFn make_guidance(const AnimateOptions& o, GuidanceCache::Impl* cache) {
     };
   }
   if (o.loss == LossKind::ImageSDS) {
-    const std::string dir = require_image_model(o.image_model);
-    std::shared_ptr<models::TextToImagePipeline> loaded;
-    if (cache) loaded = cache->t2i[model_key(dir, o)];
-    if (!loaded) {
-      loaded = std::make_shared<models::TextToImagePipeline>(models::TextToImagePipeline::load(dir, mo, o.variant));
-      if (cache) cache->t2i[model_key(dir, o)] = loaded;
-    }
-    models::TextToImagePipeline pipe = *loaded;  // shares the weights
+    models::TextToImagePipeline pipe =
+        cached_pipeline(cache ? &cache->t2i : nullptr, require_image_model(o.image_model), o, mo);
     guidance::ImageSDSOptions io;
     io.guidance_scale = o.guidance_scale;
     io.t_min = o.t_min;
@@ -307,24 +327,9 @@ GuidanceFn make_guidance(const AnimateOptions& o, GuidanceCache::Impl* cache) {
         if (first[sched.frame_pose[f]] < 0) first[sched.frame_pose[f]] = f;
       pick = at::tensor(first, at::kLong);
     }
-    return [sds, pick](const at::Tensor& frames, at::Generator gen) {
-      const at::Tensor x = pick.defined() ? frames.index_select(0, pick.to(frames.device())) : frames;
-      const guidance::SDSStep s = sds->step(x, gen);
-      GuidanceTerms t;
-      t.loss = s.loss;
-      t.t = s.t;
-      t.grad_norm = s.grad_norm;
-      return t;
-    };
+    return sds_guidance(sds, pick);
   }
-  const std::string dir = require_t2v_model(o.model);
-  std::shared_ptr<models::TextToVideoPipeline> loaded;
-  if (cache) loaded = cache->t2v[model_key(dir, o)];
-  if (!loaded) {
-    loaded = std::make_shared<models::TextToVideoPipeline>(models::TextToVideoPipeline::load(dir, mo, o.variant));
-    if (cache) cache->t2v[model_key(dir, o)] = loaded;
-  }
-  models::TextToVideoPipeline pipe = *loaded;  // shares the weights (module holders)
+  models::TextToVideoPipeline pipe = cached_pipeline(cache ? &cache->t2v : nullptr, require_t2v_model(o.model), o, mo);
   guidance::SDSOptions so;
   so.guidance_scale = o.guidance_scale;
   so.t_min = o.t_min;
@@ -333,14 +338,7 @@ GuidanceFn make_guidance(const AnimateOptions& o, GuidanceCache::Impl* cache) {
   so.same_noise_for_frames = o.same_noise_for_frames;
   // With a cache the text encoder stays loaded for the next run's prompt.
   auto sds = std::make_shared<guidance::VideoSDS>(std::move(pipe), o.prompt, so, o.negative_prompt, cache == nullptr);
-  return [sds](const at::Tensor& frames, at::Generator gen) {
-    const guidance::SDSStep s = sds->step(frames, gen);
-    GuidanceTerms t;
-    t.loss = s.loss;
-    t.t = s.t;
-    t.grad_norm = s.grad_norm;
-    return t;
-  };
+  return sds_guidance(sds);
 }
 
 // Rigs the input (or reads a given rig.json) and returns the rig document.

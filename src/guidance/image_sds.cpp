@@ -56,11 +56,7 @@ void ImageSDS::init() {
   if (options_.image_size < factor || options_.image_size % factor != 0)
     throw usage_error(str_cat("--image-sds-size must be a positive multiple of the VAE factor ", factor, ", got ",
                               options_.image_size));
-  for (auto& p : pipeline_.unet->parameters()) p.requires_grad_(false);
-  for (auto& p : pipeline_.vae->parameters()) p.requires_grad_(false);
-  pipeline_.unet->eval();
-  pipeline_.vae->eval();
-  pipeline_.vae->set_encoder_checkpointing(options_.checkpoint_encoder);
+  detail::freeze_for_sds(pipeline_, options_.checkpoint_encoder);
 }
 
 double ImageSDS::weight(int64_t t) const {

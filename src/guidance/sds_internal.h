@@ -37,6 +37,17 @@ inline at::Tensor sds_loss(const at::Tensor& latents, const at::Tensor& g) {
   return ((latents - latents.detach()) * g).sum() + 0.5 * g.square().sum();
 }
 
+/// Prepares a pipeline's networks for SDS: weights frozen (only the frames get gradients, so backward neither
+/// computes nor stores theirs), eval mode, VAE encoder checkpointing as asked.
+template <typename Pipeline>
+void freeze_for_sds(Pipeline& p, bool checkpoint_encoder) {
+  for (auto& w : p.unet->parameters()) w.requires_grad_(false);
+  for (auto& w : p.vae->parameters()) w.requires_grad_(false);
+  p.unet->eval();
+  p.vae->eval();
+  p.vae->set_encoder_checkpointing(checkpoint_encoder);
+}
+
 /// Milliseconds between laps, after synchronising the device (only when timing is on).
 class PhaseTimer {
  public:

@@ -46,12 +46,7 @@ void VideoSDS::init() {
                    options_.t_max, "]");
   ANICLIPART_CHECK(std::isfinite(options_.guidance_scale), "guidance_scale must be finite, got ",
                    options_.guidance_scale);
-  // Only the frames get gradients: freezing the weights keeps backward from computing (and storing) theirs.
-  for (auto& p : pipeline_.unet->parameters()) p.requires_grad_(false);
-  for (auto& p : pipeline_.vae->parameters()) p.requires_grad_(false);
-  pipeline_.unet->eval();
-  pipeline_.vae->eval();
-  pipeline_.vae->set_encoder_checkpointing(options_.checkpoint_encoder);
+  detail::freeze_for_sds(pipeline_, options_.checkpoint_encoder);
 }
 
 double VideoSDS::weight(int64_t t) const {

@@ -153,6 +153,37 @@ at::Tensor timestep_embedding(const at::Tensor& timesteps, int64_t dim, bool fli
   return emb;
 }
 
+void build_unet_blocks(torch::nn::Module& unet, const std::vector<int64_t>& ch, int64_t layers,
+                       const std::vector<bool>& down_attention, const std::vector<bool>& up_attention,
+                       int64_t downsample_padding, double mid_scale, Block3DOptions o,
+                       const std::function<void(Block3DOptions&, int64_t)>& heads, std::vector<DownBlock3D>& down,
+                       MidBlock3D& mid, std::vector<UpBlock3D>& up) {
+  const int64_t nb = static_cast<int64_t>(ch.size());
+  torch::nn::ModuleList down_list, up_list;
+  int64_t out = ch[0];
+  for (int64_t i = 0; i < nb; ++i) {
+    const int64_t in = out;
+    out = ch[i];
+    heads(o, i);
+    down.emplace_back(in, out, layers, down_attention[i], i != nb - 1, downsample_padding, o);
+    down_list->push_back(down.back().ptr());
+  }
+  unet.register_module("down_blocks", down_list);
+  // Up blocks mirror the down blocks: channels and head settings reversed.
+  out = ch[nb - 1];
+  for (int64_t i = 0; i < nb; ++i) {
+    const int64_t prev = out;
+    out = ch[nb - 1 - i];
+    const int64_t in = ch[std::max<int64_t>(nb - 2 - i, 0)];
+    heads(o, nb - 1 - i);
+    up.emplace_back(in, prev, out, layers + 1, up_attention[i], i != nb - 1, o);
+    up_list->push_back(up.back().ptr());
+  }
+  unet.register_module("up_blocks", up_list);
+  heads(o, nb - 1);
+  mid = unet.register_module("mid_block", MidBlock3D(ch[nb - 1], mid_scale, o));
+}
+
 at::Tensor unet_body(std::vector<DownBlock3D>& down, MidBlock3D& mid, std::vector<UpBlock3D>& up, at::Tensor x,
                      const at::Tensor& temb, const at::Tensor& context, int64_t num_frames) {
   const int64_t nb = static_cast<int64_t>(down.size());

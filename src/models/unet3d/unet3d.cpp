@@ -12,7 +12,6 @@ namespace aniclipart::models {
 UNet3DConditionModelImpl::UNet3DConditionModelImpl(const UNet3DConfig& cfg, const at::TensorOptions& options)
     : config(cfg) {
   const auto& ch = config.block_out_channels;
-  const int64_t nb = static_cast<int64_t>(ch.size());
   const int64_t temb = config.time_embed_dim();
   Block3DOptions o;
   o.temb_channels = temb;
@@ -31,33 +30,13 @@ UNet3DConditionModelImpl::UNet3DConditionModelImpl(const UNet3DConfig& cfg, cons
   transformer_in = register_module(
       "transformer_in", TransformerTemporalModel(ch[0], 8, config.attention_head_dim[0], config.norm_num_groups, options));
 
-  torch::nn::ModuleList down_list, up_list;
-  int64_t out = ch[0];
-  for (int64_t i = 0; i < nb; ++i) {
-    const int64_t in = out;
-    out = ch[i];
-    o.head_dim = config.attention_head_dim[i];
-    down_blocks.emplace_back(in, out, config.layers_per_block, config.down_block_types[i] == "CrossAttnDownBlock3D",
-                             i != nb - 1, config.downsample_padding, o);
-    down_list->push_back(down_blocks.back().ptr());
-  }
-  register_module("down_blocks", down_list);
-
-  // Up blocks mirror the down blocks: channels and head sizes reversed.
-  out = ch[nb - 1];
-  for (int64_t i = 0; i < nb; ++i) {
-    const int64_t prev = out;
-    out = ch[nb - 1 - i];
-    const int64_t in = ch[std::max<int64_t>(nb - 2 - i, 0)];
-    o.head_dim = config.attention_head_dim[nb - 1 - i];
-    up_blocks.emplace_back(in, prev, out, config.layers_per_block + 1, config.up_block_types[i] == "CrossAttnUpBlock3D",
-                           i != nb - 1, o);
-    up_list->push_back(up_blocks.back().ptr());
-  }
-  register_module("up_blocks", up_list);
-
-  o.head_dim = config.attention_head_dim[nb - 1];
-  mid_block = register_module("mid_block", MidBlock3D(ch[nb - 1], config.mid_block_scale_factor, o));
+  std::vector<bool> down_attention, up_attention;
+  for (const auto& t : config.down_block_types) down_attention.push_back(t == "CrossAttnDownBlock3D");
+  for (const auto& t : config.up_block_types) up_attention.push_back(t == "CrossAttnUpBlock3D");
+  build_unet_blocks(*this, ch, config.layers_per_block, down_attention, up_attention, config.downsample_padding,
+                    config.mid_block_scale_factor, o,
+                    [&](Block3DOptions& b, int64_t level) { b.head_dim = config.attention_head_dim[level]; },
+                    down_blocks, mid_block, up_blocks);
   conv_norm_out = register_module("conv_norm_out", GroupNorm(config.norm_num_groups, ch[0], config.norm_eps, options));
   conv_out = register_module("conv_out", conv2d(ch[0], config.out_channels, 3, 1, 1, options));
 }

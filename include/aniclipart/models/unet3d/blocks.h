@@ -6,6 +6,7 @@
 // no temporal layers, and the 2-D registration order (attentions before resnets).
 #pragma once
 
+#include <functional>
 #include <vector>
 
 #include "aniclipart/models/unet3d/resnet.h"
@@ -78,6 +79,17 @@ TORCH_MODULE(UpBlock3D);
 /// @param dim       embedding width (block_out_channels[0])
 /// @return          [B, dim] float32 on the timesteps' device: [cos, sin] when flip_sin_to_cos, else [sin, cos]
 at::Tensor timestep_embedding(const at::Tensor& timesteps, int64_t dim, bool flip_sin_to_cos, double freq_shift);
+
+/// Builds the down, up and mid blocks of a UNet and registers them on `unet` as `down_blocks`, `up_blocks`
+/// and `mid_block` (diffusers' order), for block_out_channels `ch` and `layers` layers per block. Down block i
+/// has cross-attention when down_attention[i], up block i when up_attention[i]; `heads(o, level)` sets the
+/// attention-head fields of `o` for a level (a down block index; the up blocks mirror it, the mid block is the
+/// last level). Used by the UNet3D and the UNet2D alike.
+void build_unet_blocks(torch::nn::Module& unet, const std::vector<int64_t>& ch, int64_t layers,
+                       const std::vector<bool>& down_attention, const std::vector<bool>& up_attention,
+                       int64_t downsample_padding, double mid_scale, Block3DOptions o,
+                       const std::function<void(Block3DOptions&, int64_t level)>& heads,
+                       std::vector<DownBlock3D>& down, MidBlock3D& mid, std::vector<UpBlock3D>& up);
 
 /// The UNet body shared by both UNets: x through every down block (collecting skips, starting with x
 /// itself), the mid block, and every up block (consuming them), with explicit upsampling sizes when the
