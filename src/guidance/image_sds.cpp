@@ -126,25 +126,8 @@ SDSStep ImageSDS::step(const at::Tensor& frames, at::Generator gen, ImageSDSTrac
     g = static_cast<float>(weight(t)) * (eps_hat - noise);  // [N, 4, h, w] float32
   }
   if (trace) trace->unet_ms = timer.lap();
-  if (!at::isfinite(g).all().item<bool>())
-    throw Error(ErrorKind::Internal,
-                str_cat("image SDS: the latent gradient is not finite at t = ", t, " (model dtype ", unet_dtype,
-                        "): the VAE encoder or the UNet overflowed; try bfloat16 or float32 weights"));
-
-  SDSStep out;
-  out.t = t;
-  out.loss = detail::sds_loss(latents, g);
-  out.grad_norm = g.to(at::kDouble).norm().item<double>();
-  if (trace) {
-    if (latents.requires_grad()) latents.retain_grad();
-    trace->latents = latents;
-    trace->noise = noise;
-    trace->noisy_latents = noisy;
-    trace->eps_uncond = eps_u;
-    trace->eps_cond = eps_c;
-    trace->grad = g;
-  }
-  return out;
+  // 6. loss = 0.5·Σ(z − sg(z − g))², written so that ∂loss/∂z = g exactly (detail::sds_loss).
+  return detail::finish_sds_step<SDSStep>("image SDS", latents, noise, noisy, eps_u, eps_c, g, t, unet_dtype, trace);
 }
 
 }  // namespace aniclipart::guidance

@@ -37,6 +37,34 @@ inline at::Tensor sds_loss(const at::Tensor& latents, const at::Tensor& g) {
   return ((latents - latents.detach()) * g).sum() + 0.5 * g.square().sum();
 }
 
+/// The end of an SDS step: checks that g is finite (Error(Internal) naming `what`, t and the dtype otherwise), then
+/// the loss with ∂loss/∂z = g, the timestep and ‖g‖; fills `trace` (VideoSDS's or ImageSDS's: the same fields)
+/// when one is given.
+template <typename Step, typename Trace>
+Step finish_sds_step(const char* what, const at::Tensor& latents, const at::Tensor& noise, const at::Tensor& noisy,
+                     const at::Tensor& eps_u, const at::Tensor& eps_c, const at::Tensor& g, int64_t t,
+                     at::ScalarType unet_dtype, Trace* trace) {
+  if (!at::isfinite(g).all().item<bool>())
+    throw Error(ErrorKind::Internal,
+                str_cat(what, ": the latent gradient is not finite at t = ", t, " (model dtype ", unet_dtype,
+                        "): the VAE encoder or the UNet overflowed; try bfloat16 or float32 weights"));
+  Step out;
+  out.t = t;
+  out.loss = sds_loss(latents, g);  // 0-d float32
+  out.grad_norm = g.to(at::kDouble).norm().item<double>();
+  if (trace) {
+    at::Tensor z = latents;
+    if (z.requires_grad()) z.retain_grad();
+    trace->latents = z;
+    trace->noise = noise;
+    trace->noisy_latents = noisy;
+    trace->eps_uncond = eps_u;
+    trace->eps_cond = eps_c;
+    trace->grad = g;
+  }
+  return out;
+}
+
 /// Prepares a pipeline's networks for SDS: weights frozen (only the frames get gradients, so backward neither
 /// computes nor stores theirs), eval mode, VAE encoder checkpointing as asked.
 template <typename Pipeline>

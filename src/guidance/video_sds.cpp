@@ -125,26 +125,8 @@ SDSStep VideoSDS::step(const at::Tensor& frames, at::Generator gen, SDSTrace* tr
     g = static_cast<float>(weight(t)) * (eps_hat - noise);  // [1, 4, N, h, w] float32
   }
   if (trace) trace->unet_ms = timer.lap();
-  if (!at::isfinite(g).all().item<bool>())
-    throw Error(ErrorKind::Internal,
-                str_cat("video SDS: the latent gradient is not finite at t = ", t, " (model dtype ", unet_dtype,
-                        "): the VAE encoder or the UNet overflowed; try bfloat16 or float32 weights"));
-
   // 6. loss = 0.5·Σ(z − sg(z − g))², written so that ∂loss/∂z = g exactly (detail::sds_loss).
-  SDSStep out;
-  out.t = t;
-  out.loss = detail::sds_loss(latents, g);  // 0-d float32
-  out.grad_norm = g.to(at::kDouble).norm().item<double>();
-  if (trace) {
-    if (latents.requires_grad()) latents.retain_grad();
-    trace->latents = latents;
-    trace->noise = noise;
-    trace->noisy_latents = noisy;
-    trace->eps_uncond = eps_u;
-    trace->eps_cond = eps_c;
-    trace->grad = g;
-  }
-  return out;
+  return detail::finish_sds_step<SDSStep>("video SDS", latents, noise, noisy, eps_u, eps_c, g, t, unet_dtype, trace);
 }
 
 }  // namespace aniclipart::guidance

@@ -20,12 +20,7 @@ UNet2DConditionModelImpl::UNet2DConditionModelImpl(const UNet2DConfig& cfg, cons
   o.linear_projection = config.use_linear_projection;
   o.tensor_options = options;
 
-  conv_in = register_module("conv_in", conv2d(config.in_channels, ch[0], 3, 1, 1, options));
-  time_linear_1 = Linear(ch[0], temb, true, options);
-  time_linear_2 = Linear(temb, temb, true, options);
-  // time_proj has no weights; time_embedding = [linear_1, act, linear_2].
-  register_module("time_embedding", indexed_children({{"linear_1", time_linear_1.ptr()},
-                                                      {"linear_2", time_linear_2.ptr()}}));
+  register_unet_stem(*this, config.in_channels, ch[0], temb, options, conv_in, time_linear_1, time_linear_2);
 
   std::vector<bool> down_attention, up_attention;
   for (const auto& t : config.down_block_types) down_attention.push_back(t == "CrossAttnDownBlock2D");
@@ -51,10 +46,9 @@ at::Tensor UNet2DConditionModelImpl::forward(const at::Tensor& sample, const at:
                    "timestep must be 0-d, [1] or [", b, "], got ", timestep.sizes());
   const auto dtype = conv_in->weight.scalar_type();
 
-  const at::Tensor t = timestep.to(sample.device()).reshape({-1}).expand({b});                 // [B]
-  const at::Tensor t_emb = timestep_embedding(t, config.block_out_channels[0], config.flip_sin_to_cos,
-                                              config.freq_shift).to(dtype);                     // [B, C0]
-  const at::Tensor emb = time_linear_2->forward(at::silu(time_linear_1->forward(t_emb)));       // [B, temb]
+  const at::Tensor emb = unet_time_embedding(timestep, b, sample.device(), config.block_out_channels[0],
+                                             config.flip_sin_to_cos, config.freq_shift, time_linear_1, time_linear_2,
+                                             dtype);                                            // [B, temb]
 
   at::Tensor x = config.center_input_sample ? sample * 2.0 - 1.0 : sample;                      // [B, 4, h, w]
   x = conv_in->forward(x);                                                                      // [B, C0, h, w]

@@ -153,6 +153,23 @@ at::Tensor timestep_embedding(const at::Tensor& timesteps, int64_t dim, bool fli
   return emb;
 }
 
+void register_unet_stem(torch::nn::Module& unet, int64_t in_channels, int64_t c0, int64_t temb,
+                        const at::TensorOptions& options, Conv& conv_in, Linear& time_linear_1, Linear& time_linear_2) {
+  conv_in = unet.register_module("conv_in", conv2d(in_channels, c0, 3, 1, 1, options));
+  time_linear_1 = Linear(c0, temb, true, options);
+  time_linear_2 = Linear(temb, temb, true, options);
+  unet.register_module("time_embedding",
+                       indexed_children({{"linear_1", time_linear_1.ptr()}, {"linear_2", time_linear_2.ptr()}}));
+}
+
+at::Tensor unet_time_embedding(const at::Tensor& timestep, int64_t batch, const at::Device& device, int64_t dim,
+                               bool flip_sin_to_cos, double freq_shift, Linear& time_linear_1, Linear& time_linear_2,
+                               at::ScalarType dtype) {
+  const at::Tensor t = timestep.to(device).reshape({-1}).expand({batch});                            // [B]
+  const at::Tensor t_emb = timestep_embedding(t, dim, flip_sin_to_cos, freq_shift).to(dtype);       // [B, dim]
+  return time_linear_2->forward(at::silu(time_linear_1->forward(t_emb)));                            // [B, temb]
+}
+
 void build_unet_blocks(torch::nn::Module& unet, const std::vector<int64_t>& ch, int64_t layers,
                        const std::vector<bool>& down_attention, const std::vector<bool>& up_attention,
                        int64_t downsample_padding, double mid_scale, Block3DOptions o,

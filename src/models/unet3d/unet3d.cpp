@@ -20,12 +20,7 @@ UNet3DConditionModelImpl::UNet3DConditionModelImpl(const UNet3DConfig& cfg, cons
   o.cross_attention_dim = config.cross_attention_dim;
   o.tensor_options = options;
 
-  conv_in = register_module("conv_in", conv2d(config.in_channels, ch[0], 3, 1, 1, options));
-  time_linear_1 = Linear(ch[0], temb, true, options);
-  time_linear_2 = Linear(temb, temb, true, options);
-  // time_proj has no weights; time_embedding = [linear_1, act, linear_2].
-  register_module("time_embedding", indexed_children({{"linear_1", time_linear_1.ptr()},
-                                                      {"linear_2", time_linear_2.ptr()}}));
+  register_unet_stem(*this, config.in_channels, ch[0], temb, options, conv_in, time_linear_1, time_linear_2);
   // transformer_in: always 8 heads of attention_head_dim channels (t2v-networks.md §0.1).
   transformer_in = register_module(
       "transformer_in", TransformerTemporalModel(ch[0], 8, config.attention_head_dim[0], config.norm_num_groups, options));
@@ -54,10 +49,9 @@ at::Tensor UNet3DConditionModelImpl::forward(const at::Tensor& sample, const at:
                    "timestep must be 0-d, [1] or [", b, "], got ", timestep.sizes());
   const auto dtype = conv_in->weight.scalar_type();
 
-  at::Tensor t = timestep.to(sample.device()).reshape({-1}).expand({b});                       // [B]
-  at::Tensor t_emb = timestep_embedding(t, config.block_out_channels[0], config.flip_sin_to_cos,
-                                        config.freq_shift).to(dtype);                           // [B, C0]
-  at::Tensor emb = time_linear_2->forward(at::silu(time_linear_1->forward(t_emb)));             // [B, temb]
+  at::Tensor emb = unet_time_embedding(timestep, b, sample.device(), config.block_out_channels[0],
+                                       config.flip_sin_to_cos, config.freq_shift, time_linear_1, time_linear_2,
+                                       dtype);                                                  // [B, temb]
   emb = emb.repeat_interleave(f, 0);                                                            // [B·F, temb]
   at::Tensor ctx = encoder_hidden_states.repeat_interleave(f, 0);                               // [B·F, S, D]
 

@@ -80,6 +80,18 @@ TORCH_MODULE(UpBlock3D);
 /// @return          [B, dim] float32 on the timesteps' device: [cos, sin] when flip_sin_to_cos, else [sin, cos]
 at::Tensor timestep_embedding(const at::Tensor& timesteps, int64_t dim, bool flip_sin_to_cos, double freq_shift);
 
+/// Registers a UNet's stem on `unet`, the first entries of both UNets' state dicts: `conv_in` (3×3,
+/// in_channels → c0) and `time_embedding` (linear_1 c0 → temb, SiLU, linear_2 temb → temb; time_proj has no
+/// weights). The layers are created with `options` and returned through the references.
+void register_unet_stem(torch::nn::Module& unet, int64_t in_channels, int64_t c0, int64_t temb,
+                        const at::TensorOptions& options, Conv& conv_in, Linear& time_linear_1, Linear& time_linear_2);
+
+/// The time embedding of a batch: `timestep` (0-d, [1] or [batch]) → sinusoid of width `dim` in float32 →
+/// `dtype` → linear_1 → SiLU → linear_2. @return [batch, temb] on `device`.
+at::Tensor unet_time_embedding(const at::Tensor& timestep, int64_t batch, const at::Device& device, int64_t dim,
+                               bool flip_sin_to_cos, double freq_shift, Linear& time_linear_1, Linear& time_linear_2,
+                               at::ScalarType dtype);
+
 /// Builds the down, up and mid blocks of a UNet and registers them on `unet` as `down_blocks`, `up_blocks`
 /// and `mid_block` (diffusers' order), for block_out_channels `ch` and `layers` layers per block. Down block i
 /// has cross-attention when down_attention[i], up block i when up_attention[i]; `heads(o, level)` sets the
