@@ -11,3 +11,15 @@ if(TARGET aniclipart_svg AND TARGET aniclipart_imageio)
     DEPS aniclipart::raster aniclipart::svg aniclipart::imageio)
   target_include_directories(raster_rsvg_tests PRIVATE ${PROJECT_SOURCE_DIR}/src/raster)
 endif()
+
+# resvg's conformance suite: ~900 cases in one process (one CTest entry, not one per case, so the
+# suite costs one LibTorch start-up).
+if(TARGET aniclipart_svg AND TARGET aniclipart_imageio)
+  add_executable(raster_resvg_suite_tests resvg_suite_test.cpp)
+  target_link_libraries(raster_resvg_suite_tests PRIVATE aniclipart::raster aniclipart::svg aniclipart::imageio
+                        aniclipart_test_support GTest::gtest GTest::gtest_main)
+  target_compile_definitions(raster_resvg_suite_tests PRIVATE
+    ANICLIPART_SOURCE_DIR="${PROJECT_SOURCE_DIR}" ANICLIPART_SHARED_DIR="${ANICLIPART_SHARED_DIR}")
+  add_test(NAME raster_resvg_suite_tests COMMAND raster_resvg_suite_tests --gtest_brief=1)
+  set_tests_properties(raster_resvg_suite_tests PROPERTIES LABELS "fast;resvg")
+endif()
