@@ -90,7 +90,11 @@ GradientOutcome resolve_gradient(const pugi::xml_node& el, const Box& bbox, cons
     if (stops_owner) break;
   }
   if (!stops_owner) return GradientOutcome::None;
-  const ComputedStyle owner_style = compute_style(ComputedStyle{}, stops_owner, sheet, warnings);
+  // The stops inherit from the gradient element's own ancestors (color for currentColor, …).
+  std::vector<pugi::xml_node> lineage;
+  for (pugi::xml_node a = stops_owner; a && a.type() == pugi::node_element; a = a.parent()) lineage.push_back(a);
+  ComputedStyle owner_style;
+  for (auto it = lineage.rbegin(); it != lineage.rend(); ++it) owner_style = compute_style(owner_style, *it, sheet, warnings);
   double last = 0;
   for (pugi::xml_node c = stops_owner.first_child(); c; c = c.next_sibling()) {
     if (c.type() != pugi::node_element || local(c) != "stop") continue;

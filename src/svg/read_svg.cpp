@@ -1,6 +1,11 @@
 #include "aniclipart/svg/read_svg.h"
 
+#include <algorithm>
+#include <cctype>
 #include <cstring>
+#include <string_view>
+#include <utility>
+#include <vector>
 
 #include <pugixml.hpp>
 
@@ -10,7 +15,66 @@
 
 namespace aniclipart::svg {
 
-Scene read_svg_string(const std::string& text, const std::string& name_for_errors, const ReadOptions& options) {
+namespace {
+
+// Internal DTD entities (<!DOCTYPE svg [ <!ENTITY name "value"> ]>), which pugixml does not expand:
+// the declarations are read and every &name; after the DOCTYPE is replaced by its value (values
+// may refer to earlier entities). The expansion is capped (entity bombs) at 16 MiB or 64 × the
+// document, whichever is larger. Returns false when the document declares no entities.
+bool expand_internal_entities(const std::string& text, const std::string& name_for_errors, std::string& out) {
+  const size_t doctype = text.find("<!DOCTYPE");
+  if (doctype == std::string::npos) return false;
+  const size_t open = text.find('[', doctype), gt = text.find('>', doctype);
+  if (open == std::string::npos || gt < open) return false;
+  const size_t close = text.find("]>", open);
+  if (close == std::string::npos) return false;
+  std::vector<std::pair<std::string, std::string>> entities;
+  const size_t limit = std::max<size_t>(size_t(16) << 20, 64 * text.size());
+  auto expand = [&](std::string_view v) {
+    std::string r;
+    size_t i = 0;
+    while (i < v.size()) {
+      if (v[i] == '&') {
+        const size_t semi = v.find(';', i);
+        if (semi != std::string_view::npos) {
+          const std::string_view name = v.substr(i + 1, semi - i - 1);
+          const auto it = std::find_if(entities.begin(), entities.end(), [&](const auto& e) { return e.first == name; });
+          if (it != entities.end()) {
+            r += it->second;
+            if (r.size() > limit)
+              throw input_error(name_for_errors, "entity expansion exceeds the size limit (an entity bomb?)");
+            i = semi + 1;
+            continue;
+          }
+        }
+      }
+      r += v[i++];
+    }
+    return r;
+  };
+  for (size_t k = text.find("<!ENTITY", open); k != std::string::npos && k < close; k = text.find("<!ENTITY", k + 8)) {
+    size_t i = k + 8;
+    while (i < close && std::isspace(static_cast<unsigned char>(text[i]))) ++i;
+    if (i < close && text[i] == '%') continue;  // parameter entity: not supported
+    const size_t name_end = text.find_first_of(" \t\r\n", i);
+    if (name_end == std::string::npos || name_end > close) break;
+    const std::string name = text.substr(i, name_end - i);
+    const size_t q = text.find_first_of("\"'", name_end);
+    if (q == std::string::npos || q > close) continue;
+    const size_t q_end = text.find(text[q], q + 1);
+    if (q_end == std::string::npos || q_end > close) continue;
+    entities.emplace_back(name, expand(std::string_view(text).substr(q + 1, q_end - q - 1)));
+  }
+  if (entities.empty()) return false;
+  out = text.substr(0, close + 2) + expand(std::string_view(text).substr(close + 2));
+  return true;
+}
+
+}  // namespace
+
+Scene read_svg_string(const std::string& source, const std::string& name_for_errors, const ReadOptions& options) {
+  std::string expanded;
+  const std::string& text = expand_internal_entities(source, name_for_errors, expanded) ? expanded : source;
   pugi::xml_document doc;
   // No parse_eol / parse_wnorm_attribute changes: defaults keep offsets usable for line numbers.
   const pugi::xml_parse_result r =

@@ -403,6 +403,39 @@ void SceneBuilder::warn_if_viewport_clips(const pugi::xml_node& el, const Affine
   }
 }
 
+// The <use> graph: a use leads to the uses inside its target's subtree (the target itself
+// included); it is cyclic when it can reach itself or its target contains it (an ancestor).
+// Depth-first with memo (0 = unvisited, 1 = on the stack, 2 = acyclic, 3 = cyclic), so each use
+// is expanded once, also for use bombs.
+bool SceneBuilder::use_is_cyclic(const pugi::xml_node& use) {
+  int& state = use_cycle_state_[use.internal_object()];
+  if (state == 1) return true;
+  if (state >= 2) return state == 3;
+  state = 1;
+  bool cyclic = false;
+  const std::string_view href = trim(href_of(use));
+  const auto it = href.size() > 1 && href[0] == '#' ? ids_.find(std::string(href.substr(1))) : ids_.end();
+  if (it != ids_.end()) {
+    const pugi::xml_node target = it->second;
+    for (pugi::xml_node a = use; a && !cyclic; a = a.parent())
+      if (a == target) cyclic = true;
+    // Iterative walk over the target's subtree.
+    pugi::xml_node n = target;
+    while (n && !cyclic) {
+      if (n.type() == pugi::node_element && local_name(n) == "use" && use_is_cyclic(n)) cyclic = true;
+      if (n.first_child() && n.type() == pugi::node_element) {
+        n = n.first_child();
+        continue;
+      }
+      while (n && n != target && !n.next_sibling()) n = n.parent();
+      if (!n || n == target) break;
+      n = n.next_sibling();
+    }
+  }
+  use_cycle_state_[use.internal_object()] = cyclic ? 3 : 2;
+  return cyclic;
+}
+
 void SceneBuilder::render_use(const pugi::xml_node& el, const Frame& frame, int depth) {
   const std::string_view href = trim(href_of(el));
   if (href.empty()) return;
@@ -416,10 +449,11 @@ void SceneBuilder::render_use(const pugi::xml_node& el, const Frame& frame, int 
     return;
   }
   const pugi::xml_node target = it->second;
-  if (std::find(use_stack_.begin(), use_stack_.end(), el) != use_stack_.end())
-    fail(el, str_cat("<use> reference cycle through \"", href, "\""));
-  for (pugi::xml_node a = el; a; a = a.parent())
-    if (a == target) fail(el, str_cat("<use> references its own ancestor \"", href, "\" (a cycle)"));
+  if (use_is_cyclic(el)) {
+    // As librsvg and resvg do: a <use> whose expansion leads back to itself renders nothing.
+    warnings_.add("<use> reference cycle: the <use> is not rendered");
+    return;
+  }
   Frame f = frame;
   const double fs = frame.style.font_size;
   const double x = length_attr(el, "x", 0, frame.vp_w, fs);

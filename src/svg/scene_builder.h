@@ -6,6 +6,7 @@
 
 #include <stdexcept>
 #include <string>
+#include <unordered_map>
 #include <vector>
 
 #include "aniclipart/svg/read_svg.h"
@@ -44,6 +45,7 @@ class SceneBuilder {
   void render_element(const pugi::xml_node& el, const Frame& parent, int depth);
   void render_children(const pugi::xml_node& el, const Frame& frame, int depth);
   void render_use(const pugi::xml_node& el, const Frame& frame, int depth);
+  bool use_is_cyclic(const pugi::xml_node& use);
   void render_viewport(const pugi::xml_node& el, const pugi::xml_node* use, const Frame& frame, int depth);
   void warn_if_viewport_clips(const pugi::xml_node& el, const Affine& to_canvas, double w, double h,
                               size_t first_path);
@@ -71,6 +73,7 @@ class SceneBuilder {
   std::vector<std::string> groups_;
   std::vector<PendingGroup> opacity_stack_;
   std::vector<pugi::xml_node> use_stack_;
+  std::unordered_map<const void*, int> use_cycle_state_;
   size_t visited_ = 0;
   size_t points_ = 0;
 };

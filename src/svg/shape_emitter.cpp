@@ -31,6 +31,8 @@ void SceneBuilder::render_shape(const pugi::xml_node& el, const std::string& nam
     double ry = length_attr(el, "ry", 0, f.vp_h, fs, &has_ry);
     if (has_rx && rx < 0) has_rx = false, rx = 0;
     if (has_ry && ry < 0) has_ry = false, ry = 0;
+    if (has_rx && rx < 0) has_rx = false;  // negative: invalid, so auto (SVG 2), as librsvg and resvg
+    if (has_ry && ry < 0) has_ry = false;
     if (has_rx && !has_ry) ry = rx;
     if (has_ry && !has_rx) rx = ry;
     contours = rect_contours(x, y, w, h, rx, ry);
@@ -41,6 +43,8 @@ void SceneBuilder::render_shape(const pugi::xml_node& el, const std::string& nam
     bool has_rx = false, has_ry = false;
     double rx = length_attr(el, "rx", 0, f.vp_w, fs, &has_rx);
     double ry = length_attr(el, "ry", 0, f.vp_h, fs, &has_ry);
+    if (has_rx && rx < 0) has_rx = false;  // negative: invalid, so auto (SVG 2), as librsvg and resvg
+    if (has_ry && ry < 0) has_ry = false;
     if (has_rx && !has_ry) ry = rx;
     if (has_ry && !has_rx) rx = ry;
     contours = ellipse_contours(length_attr(el, "cx", 0, f.vp_w, fs), length_attr(el, "cy", 0, f.vp_h, fs), rx, ry);
@@ -115,6 +119,10 @@ Paint SceneBuilder::resolve_paint(const PaintSpec& spec, double opacity, const s
     } else if (o == GradientOutcome::Solid) {
       p.kind = Paint::Kind::Solid;
       p.color = solid;
+    } else if (spec.has_fallback) {
+      // A gradient that paints nothing (no stops, or objectBoundingBox on a flat box) is an
+      // invalid paint server: the fallback is used (as librsvg and resvg do).
+      simple(spec.fallback, spec.fallback_color);
     }
     return p;
   }

@@ -96,9 +96,8 @@ bool parse_simple_paint(std::string_view t, PaintSpec::Kind& kind, Rgba& color) 
     kind = PaintSpec::Kind::CurrentColor;
     return true;
   }
-  // Drop an SVG 1.1 ICC colour specification: "#abc icc-color(...)".
-  const size_t icc = t.find("icc-color(");
-  if (icc != std::string_view::npos) t = trim(t.substr(0, icc));
+  // An SVG 1.1 ICC colour specification ("#abc icc-color(...)") makes the value invalid, as in
+  // librsvg and resvg (it is not in SVG 2 or CSS).
   const auto col = parse_color(t);
   if (!col) return false;
   kind = PaintSpec::Kind::Color;
@@ -223,7 +222,15 @@ ComputedStyle compute_style(const ComputedStyle& parent, const pugi::xml_node& e
         else if (v == "evenodd") s.fill_rule = FillRule::EvenOdd;
         else ok = false;
         break;
-      case kStrokeWidth: ok = parse_nonneg_length(v, s.stroke_width); break;
+      case kStrokeWidth:
+        ok = parse_nonneg_length(v, s.stroke_width);
+        if (!ok && v.find_first_not_of(" \t\r\n") != std::string::npos && trim(v)[0] == '-') {
+          // A negative width disables the stroke (as librsvg and resvg do), it is not ignored.
+          Length l;
+          ok = parse_length(v, l) == LengthStatus::Ok;
+          if (ok) s.stroke_width = Length{0, Length::Unit::None};
+        }
+        break;
       case kStrokeLinecap:
         if (v == "butt") s.cap = LineCap::Butt;
         else if (v == "round") s.cap = LineCap::Round;

@@ -6,7 +6,8 @@
 // tests/data/resvg-expected-failures.txt lists the cases known to fail, each with the reason; every
 // other case must pass, and a listed case that passes fails the test too (so the list stays exact).
 // With ANICLIPART_RESVG_REPORT=<file.md> the test also renders every case with rsvg-convert (librsvg)
-// and writes the per-category pass counts of both renderers to that file (docs/svg.md quotes them).
+// and writes the per-category pass counts of both renderers to that file (docs/svg.md quotes them),
+// and every case's two differences to <file.md>.cases.tsv.
 #include <ATen/ATen.h>
 #include <gtest/gtest.h>
 
@@ -122,6 +123,7 @@ struct Tally {
 };
 std::mutex g_report_mutex;
 std::map<std::string, Tally> g_report;
+std::map<std::string, std::pair<double, double>> g_case_report;  // key → (ours, librsvg) mean |Δ|
 
 class ResvgSuite : public testing::TestWithParam<SuiteCase> {};
 
@@ -141,6 +143,7 @@ TEST_P(ResvgSuite, matches_reference_render) {
     t.cases++;
     t.ours += pass;
     t.librsvg += lib >= 0 && lib <= 1.0;
+    g_case_report[c.key()] = {mad, lib};
   }
   const auto& known = expected_failures();
   const auto it = known.find(c.key());
@@ -193,6 +196,9 @@ class ReportWriter : public testing::Environment {
     md << "| **extended categories** | | " << extended.cases << " | " << extended.ours << " | " << extended.librsvg
        << " |\n";
     std::ofstream(path) << md.str();
+    // Per case (key, ours, librsvg; −1 = refused), for finding what to fix next.
+    std::ofstream tsv(std::string(path) + ".cases.tsv");
+    for (const auto& [key, m] : g_case_report) tsv << key << '\t' << m.first << '\t' << m.second << '\n';
   }
 };
 const auto* const kReportWriter = testing::AddGlobalTestEnvironment(new ReportWriter);

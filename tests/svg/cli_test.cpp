@@ -61,7 +61,6 @@ std::vector<BadCase> bad_cases() {
       {"overflow", open + "<path d='M0 0 L1e999 1'/></svg>"},
       {"nan", open + "<rect width='NaN' height='1'/></svg>"},
       {"deep", open + deep + "</svg>"},
-      {"use_cycle", open + "<g id='a'><use href='#a'/></g></svg>"},
       {"use_bomb", open + "<defs>" + bomb + "</defs><use href='#l12'/></svg>"},
   };
 }

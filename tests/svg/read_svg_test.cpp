@@ -250,10 +250,44 @@ TEST(read_svg_string, deep_nesting_is_refused_without_recursion) {
   EXPECT_EQ(read(doc(ok)).paths.size(), 1u);
 }
 
-TEST(read_svg_string, use_cycles_are_errors) {
-  EXPECT_NE(bad(doc("<g id='a'><use href='#a'/></g>")).find("cycle"), std::string::npos);
-  EXPECT_NE(bad(doc("<use id='a' href='#b'/><use id='b' href='#a'/>")).find("cycle"), std::string::npos);
-  EXPECT_NE(bad(doc("<use id='a' href='#a'/>")).find("cycle"), std::string::npos);
+TEST(read_svg_string, use_cycles_render_nothing_of_the_cycle_and_warn) {
+  // As librsvg and resvg: the cyclic <use> is skipped, the rest of the document is drawn.
+  for (const char* body : {"<g id='a'><use href='#a'/></g>", "<use id='a' href='#b'/><use id='b' href='#a'/>",
+                           "<use id='a' href='#a'/>", "<g id='g'><rect width='1' height='1'/><use href='#u'/></g>"
+                           "<use id='u' href='#g'/>"}) {
+    const Scene s = read(doc(std::string(body) + "<rect id='kept' width='2' height='2'/>"));
+    ASSERT_FALSE(s.paths.empty()) << body;
+    EXPECT_EQ(s.paths.back().id, "kept") << body;
+    ASSERT_FALSE(s.warnings.empty()) << body;
+    EXPECT_NE(s.warnings[0].find("reference cycle"), std::string::npos) << body;
+  }
+  // The last case: the group's own rect is drawn once, neither use expands.
+  const Scene s = read(doc("<g id='g'><rect id='r' width='1' height='1'/><use href='#u'/></g><use id='u' href='#g'/>"));
+  EXPECT_EQ(s.paths.size(), 1u);
+}
+
+TEST(read_svg_string, internal_dtd_entities_are_expanded) {
+  const Scene s = read_svg_string(
+      "<!DOCTYPE svg [ <!ENTITY c \"#008000\"> <!ENTITY R \"<rect id='r' width='4' height='4' fill='&c;'/>\"> ]>"
+      "<svg xmlns='http://www.w3.org/2000/svg' width='10' height='10'><g>&R;</g></svg>", "entities.svg");
+  ASSERT_EQ(s.paths.size(), 1u);
+  EXPECT_EQ(s.paths[0].id, "r");
+  EXPECT_FLOAT_EQ(s.paths[0].fill.color.g, 128.0f / 255.0f);
+  // An entity bomb is refused, naming the file.
+  std::string bomb = "<!DOCTYPE svg [ <!ENTITY a0 \"xxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxx\">";
+  for (int i = 1; i < 12; ++i) {
+    std::string eight;
+    for (int k = 0; k < 8; ++k) eight += "&a" + std::to_string(i - 1) + ";";
+    bomb += "<!ENTITY a" + std::to_string(i) + " \"" + eight + "\">";
+  }
+  bomb += "]><svg xmlns='http://www.w3.org/2000/svg' width='1' height='1'><title>&a11;</title></svg>";
+  try {
+    read_svg_string(bomb, "bomb.svg");
+    FAIL() << "an entity bomb was expanded";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("bomb.svg"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("entity expansion"), std::string::npos);
+  }
 }
 
 TEST(read_svg_string, use_bombs_hit_the_element_limit) {

@@ -91,12 +91,14 @@ TEST(compute_style, every_stroke_property) {
 
 TEST(compute_style, zero_dasharray_is_solid_and_invalid_values_are_ignored_with_a_warning) {
   const Scene s = read(doc("<g stroke-width='5'><path d='M0 0L1 1' stroke='red' stroke-dasharray='0 0' "
-                           "stroke-width='-1' fill='bogus' stroke-linecap='wobbly'/></g>"));
+                           "stroke-width='x' fill='bogus' stroke-linecap='wobbly'/>"
+                           "<path d='M0 0L1 1' stroke='red' stroke-width='-1'/></g>"));
   const Path& p = s.paths.at(0);
   EXPECT_TRUE(p.stroke_style.dashes.empty());
   EXPECT_EQ(p.stroke_style.width, 5);    // the invalid value leaves the inherited one
   EXPECT_EQ(p.fill.color, kBlack);       // and the initial one
   EXPECT_EQ(s.warnings.size(), 3u);
+  EXPECT_EQ(s.paths.at(1).stroke_style.width, 0);  // a negative width disables the stroke (librsvg, resvg)
 }
 
 TEST(compute_style, stroke_width_scales_with_the_transform) {
@@ -124,8 +126,7 @@ TEST(parse_paint, forms) {
   EXPECT_EQ(p.kind, PaintSpec::Kind::None);
   ASSERT_TRUE(parse_paint("CurrentColor", p));
   EXPECT_EQ(p.kind, PaintSpec::Kind::CurrentColor);
-  ASSERT_TRUE(parse_paint("#f00 icc-color(x, 1)", p));
-  EXPECT_EQ(p.color, kRed);
+  EXPECT_FALSE(parse_paint("#f00 icc-color(x, 1)", p));  // invalid in librsvg and resvg too
   EXPECT_FALSE(parse_paint("url(#a) bogus", p));
   EXPECT_FALSE(parse_paint("", p));
 }
