@@ -62,7 +62,8 @@ struct TapeEntry {
   int id = 0;  ///< layer index (Layer) or group index (Push, Pop)
   T before[4] = {0, 0, 0, 0};  ///< the buffer before the step (Layer: the layer's; Pop: the parent's)
   T child[4] = {0, 0, 0, 0};   ///< Pop: the closed group's buffer
-  T alpha = 0, slope = 0;      ///< Layer: coverage and dα/dW̄
+  T alpha = 0, slope = 0;      ///< Layer: coverage and dα/dW̄; Pop: the group factor F and (mask
+                               ///< groups) mask_value(child)
 };
 
 /// Every pointer a kernel reads or writes, all in the backend's memory.
@@ -73,6 +74,8 @@ struct Batch {
   const LayerInfo* layer_info = nullptr;   ///< [L]
   const int* chains = nullptr;             ///< group indices, see LayerInfo
   const float* group_opacity = nullptr;    ///< [groups]
+  const int* group_role = nullptr;         ///< [groups] GroupRole
+  const int* group_has_mask = nullptr;     ///< [groups] 1: one child group is its mask
   const PaintParams* paints = nullptr;     ///< [L] (gradient layers only)
   const float* stop_offsets = nullptr;     ///< stop table
   const float* stop_colors = nullptr;      ///< 4 per stop
@@ -170,6 +173,22 @@ ANICLIPART_HD inline bool walk_pixel(const Batch<T>& b, int f, int x, int y, Pop
   return true;
 }
 
+/// Closes the innermost open group at a pixel: st[top] into st[top − 1] (content), or into the
+/// parent's mask value mask[top − 1] (mask groups). Returns the group factor F; *mv receives
+/// mask_value(child) for mask groups.
+template <typename T>
+ANICLIPART_HD inline T close_level(const Batch<T>& b, int group, T (*st)[4], T* mask, int top, T* mv) {
+  const int role = b.group_role[group];
+  const T F = group_factor(T(b.group_opacity[group]), b.group_has_mask[group] != 0, mask[top]);
+  if (role == kContentGroup) {
+    close_group(st[top], st[top - 1], F);
+  } else {
+    *mv = mask_value(st[top], role);
+    mask[top - 1] = F * *mv;
+  }
+  return F;
+}
+
 /// Index: one output pixel (f, y, x) in [F, H, W]. Writes its premultiplied RGBA into out [F, H, W, 4].
 template <typename T>
 struct CompositePixels {
@@ -179,17 +198,21 @@ struct CompositePixels {
     int f, x, y;
     pixel_of(b, i, f, x, y);
     T st[kMaxGroupDepth + 1][4];
+    T mask[kMaxGroupDepth + 1];
     int top = 0;
     for (int c = 0; c < 4; ++c) st[0][c] = b.background[c];
+    mask[0] = T(0);
     walk_pixel(
         b, f, x, y,
         [&](int group) {
-          close_group(st[top], st[top - 1], T(b.group_opacity[group]));
+          T mv = T(0);
+          close_level(b, group, st, mask, top, &mv);
           --top;
         },
         [&](int) {
           ++top;
           for (int c = 0; c < 4; ++c) st[top][c] = T(0);
+          mask[top] = T(0);
         },
         [&](int l, int64_t cell) {
           const T alpha = coverage_from_winding(b.wbar[cell], b.layer_info[l].evenodd != 0);
@@ -238,8 +261,10 @@ struct BackwardPixels {
     int64_t n = 0;
     // Forward replay.
     T st[kMaxGroupDepth + 1][4];
+    T mask[kMaxGroupDepth + 1];
     int top = 0;
     for (int c = 0; c < 4; ++c) st[0][c] = b.background[c];
+    mask[0] = T(0);
     walk_pixel(
         b, f, x, y,
         [&](int group) {
@@ -247,7 +272,8 @@ struct BackwardPixels {
           e.op = TapeEntry<T>::Pop;
           e.id = group;
           for (int c = 0; c < 4; ++c) e.child[c] = st[top][c], e.before[c] = st[top - 1][c];
-          close_group(st[top], st[top - 1], T(b.group_opacity[group]));
+          e.slope = T(0);
+          e.alpha = close_level(b, group, st, mask, top, &e.slope);
           --top;
         },
         [&](int group) {
@@ -256,6 +282,7 @@ struct BackwardPixels {
           e.id = group;
           ++top;
           for (int c = 0; c < 4; ++c) st[top][c] = T(0);
+          mask[top] = T(0);
         },
         [&](int l, int64_t cell) {
           TapeEntry<T>& e = t[n++];
@@ -270,19 +297,30 @@ struct BackwardPixels {
     if (n == 0) return;
     // Reverse.
     T gst[kMaxGroupDepth + 1][4];
+    T gmask[kMaxGroupDepth + 1];  // ∂L/∂(the level's mask value)
     int gtop = 0;
     for (int c = 0; c < 4; ++c) gst[0][c] = grad_out[4 * i + c];
+    gmask[0] = T(0);
     for (int64_t j = n - 1; j >= 0; --j) {
       const TapeEntry<T>& e = t[j];
       if (e.op == TapeEntry<T>::Pop) {
-        const T op = T(b.group_opacity[e.id]);
-        T g[4];
-        for (int c = 0; c < 4; ++c) g[c] = gst[gtop][c];
-        for (int c = 0; c < 4; ++c) {
-          gst[gtop][c] = (T(1) - op * e.child[3]) * g[c];
-          gst[gtop + 1][c] = op * g[c];
+        const int role = b.group_role[e.id];
+        const T F = e.alpha;
+        T gF;
+        if (role == kContentGroup) {
+          T g[4];
+          for (int c = 0; c < 4; ++c) g[c] = gst[gtop][c];
+          for (int c = 0; c < 4; ++c) {
+            gst[gtop][c] = (T(1) - F * e.child[3]) * g[c];
+            gst[gtop + 1][c] = F * g[c];
+          }
+          gst[gtop + 1][3] -= F * dot4(g, e.before);
+          gF = dot4(g, e.child) - e.child[3] * dot4(g, e.before);
+        } else {
+          mask_value_grad(role, gmask[gtop] * F, gst[gtop + 1]);
+          gF = gmask[gtop] * e.slope;
         }
-        gst[gtop + 1][3] -= op * dot4(g, e.before);
+        gmask[gtop + 1] = b.group_has_mask[e.id] ? gF * T(b.group_opacity[e.id]) : T(0);
         ++gtop;
       } else if (e.op == TapeEntry<T>::Push) {
         --gtop;

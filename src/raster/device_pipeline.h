@@ -28,6 +28,7 @@ struct HostBatch {
   std::vector<LayerInfo> layer_info;
   std::vector<int> chains;
   std::vector<float> group_opacity;
+  std::vector<int> group_role, group_has_mask;
   std::vector<PaintParams> paints;
   std::vector<float> stop_offsets, stop_colors;
   std::vector<GridBox> grids;     ///< [F · L]
@@ -66,13 +67,17 @@ HostBatch<T> pack_batch(const RasterLayout& layout, const std::vector<std::vecto
   const svg::Rgba bg = layout.background;
   h.background[0] = T(bg.r * bg.a), h.background[1] = T(bg.g * bg.a), h.background[2] = T(bg.b * bg.a);
   h.background[3] = T(bg.a);
-  for (const auto& g : layout.groups) h.group_opacity.push_back(g.first);
+  for (const auto& g : layout.groups) {
+    h.group_opacity.push_back(g.opacity);
+    h.group_role.push_back(static_cast<int>(g.role));
+    h.group_has_mask.push_back(g.has_mask ? 1 : 0);
+  }
   for (const LayerSpec& spec : layout.layers) {
     LayerInfo info;
     info.evenodd = !spec.stroke && spec.fill_rule == svg::FillRule::EvenOdd;
     info.gradient = spec.gradient;
     std::vector<int> chain;
-    for (int g = spec.group; g >= 0; g = layout.groups[g].second) chain.push_back(g);
+    for (int g = spec.group; g >= 0; g = layout.groups[g].parent) chain.push_back(g);
     ANICLIPART_CHECK(static_cast<int>(chain.size()) <= kMaxGroupDepth, "the scene nests opacity groups ",
                      chain.size(), " deep; the device rasterizer composites at most ", kMaxGroupDepth);
     info.chain_first = static_cast<int>(h.chains.size());
@@ -129,6 +134,8 @@ Batch<T> upload_batch(B& be, const HostBatch<T>& h, const T* colors) {
   b.layer_info = be.upload(h.layer_info);
   b.chains = be.upload(h.chains);
   b.group_opacity = be.upload(h.group_opacity);
+  b.group_role = be.upload(h.group_role);
+  b.group_has_mask = be.upload(h.group_has_mask);
   b.paints = be.upload(h.paints);
   b.stop_offsets = be.upload(h.stop_offsets);
   b.stop_colors = be.upload(h.stop_colors);

@@ -139,6 +139,34 @@ ANICLIPART_HD inline void close_group(const T child[4], T parent[4], T op) {
   for (int c = 0; c < 4; ++c) parent[c] = op * child[c] + k * parent[c];
 }
 
+/// Group roles in the kernels' tables (svg::OpacityGroup::Role as an int).
+enum GroupRole : int { kContentGroup = 0, kAlphaMaskGroup = 1, kLuminanceMaskGroup = 2 };
+
+/// The value a closed mask group's premultiplied buffer gives its parent: alpha, or luminance
+/// 0.2125 R + 0.7154 G + 0.0721 B of the premultiplied colour (as librsvg and resvg).
+template <typename T>
+ANICLIPART_HD inline T mask_value(const T px[4], int role) {
+  return role == kAlphaMaskGroup ? px[3] : T(0.2125) * px[0] + T(0.7154) * px[1] + T(0.0721) * px[2];
+}
+
+/// ∂(mask_value)/∂px times g, into out[4].
+template <typename T>
+ANICLIPART_HD inline void mask_value_grad(int role, T g, T out[4]) {
+  if (role == kAlphaMaskGroup) {
+    out[0] = out[1] = out[2] = T(0);
+    out[3] = g;
+  } else {
+    out[0] = T(0.2125) * g, out[1] = T(0.7154) * g, out[2] = T(0.0721) * g, out[3] = T(0);
+  }
+}
+
+/// A closing group's factor at one pixel: its opacity, times its mask's value there when it has
+/// a mask (`own_mask`, 0 where the mask group never opened: an empty mask hides everything).
+template <typename T>
+ANICLIPART_HD inline T group_factor(T opacity, bool has_mask, T own_mask) {
+  return has_mask ? opacity * own_mask : opacity;
+}
+
 /// A paint prepared for sampling in output pixels, owning its stops (host side).
 struct PaintSampler {
   PaintParams params;

@@ -29,7 +29,13 @@ RasterLayout make_layout(const svg::Scene& scene, const RenderOptions& o) {
   L.height = o.height;
   L.tolerance = o.tolerance;
   L.background = o.background;
-  for (const auto& g : scene.opacity_groups) L.groups.push_back({g.opacity, g.parent});
+  for (const auto& g : scene.opacity_groups) L.groups.push_back({g.opacity, g.parent, g.role, false});
+  for (const auto& g : scene.opacity_groups)
+    if (g.role != svg::OpacityGroup::Role::Content) {
+      ANICLIPART_CHECK(g.parent >= 0 && !L.groups[g.parent].has_mask,
+                       "a mask group needs a parent group with no other mask (group \"", g.id, "\")");
+      L.groups[g.parent].has_mask = true;
+    }
   const double scale = std::sqrt(std::fabs(o.view.det()));
   int64_t next = 0;
   for (size_t pi = 0; pi < scene.paths.size(); ++pi) {
@@ -44,7 +50,7 @@ RasterLayout make_layout(const svg::Scene& scene, const RenderOptions& o) {
     const bool stroke = p.stroke.visible() && p.stroke_style.width > 0 && !p.contours.empty();
     int group = p.opacity_group;
     if (fill && stroke && p.opacity < 1) {
-      L.groups.push_back({p.opacity, group});
+      L.groups.push_back({p.opacity, group, svg::OpacityGroup::Role::Content, false});
       group = static_cast<int>(L.groups.size()) - 1;
     }
     auto add = [&](bool is_stroke) {

@@ -25,7 +25,7 @@ template <typename T> using Px = std::array<T, 4>;
 std::vector<std::vector<int>> group_chains(const RasterLayout& layout) {
   std::vector<std::vector<int>> chains(layout.layers.size());
   for (size_t i = 0; i < layout.layers.size(); ++i) {
-    for (int g = layout.layers[i].group; g >= 0; g = layout.groups[g].second) chains[i].push_back(g);
+    for (int g = layout.layers[i].group; g >= 0; g = layout.groups[g].parent) chains[i].push_back(g);
     std::reverse(chains[i].begin(), chains[i].end());
   }
   return chains;
@@ -81,22 +81,32 @@ void rasterize_forward_cpu(const RasterLayout& layout, const T* points, const T*
   const int W = layout.width;
   const svg::Rgba bg = layout.background;
   at::parallel_for(0, layout.height, 4, [&](int64_t yb, int64_t ye) {
-    std::vector<std::vector<T>> bufs;
+    std::vector<std::vector<T>> bufs, masks;  // per open level: RGBA row, and its mask's value per pixel
     std::vector<int> chain;
     for (int64_t yy = yb; yy < ye; ++yy) {
       const int y = static_cast<int>(yy);
       bufs.assign(1, std::vector<T>(static_cast<size_t>(W) * 4));
+      masks.assign(1, std::vector<T>());
       chain.clear();
       for (int x = 0; x < W; ++x) {
         bufs[0][4 * x] = T(bg.r * bg.a), bufs[0][4 * x + 1] = T(bg.g * bg.a);
         bufs[0][4 * x + 2] = T(bg.b * bg.a), bufs[0][4 * x + 3] = T(bg.a);
       }
       auto pop = [&] {
-        const T op = T(layout.groups[chain.back()].first);
+        const GroupSpec& gs = layout.groups[chain.back()];
+        const T op = T(gs.opacity);
         const std::vector<T>& child = bufs.back();
+        const std::vector<T>& own_mask = masks.back();
         std::vector<T>& parent = bufs[bufs.size() - 2];
-        for (size_t i = 0; i < child.size(); i += 4) close_group(child.data() + i, parent.data() + i, op);
+        std::vector<T>& parent_mask = masks[masks.size() - 2];
+        const int role = static_cast<int>(gs.role);
+        for (size_t i = 0; i < child.size(); i += 4) {
+          const T f = group_factor(op, gs.has_mask, gs.has_mask ? own_mask[i / 4] : T(0));
+          if (role == kContentGroup) close_group(child.data() + i, parent.data() + i, f);
+          else parent_mask[i / 4] = f * mask_value(child.data() + i, role);
+        }
         bufs.pop_back();
+        masks.pop_back();
         chain.pop_back();
       };
       for (size_t l = 0; l < geo.size(); ++l) {
@@ -109,6 +119,7 @@ void rasterize_forward_cpu(const RasterLayout& layout, const T* points, const T*
         for (size_t k = common; k < want.size(); ++k) {
           chain.push_back(want[k]);
           bufs.emplace_back(static_cast<size_t>(W) * 4, T(0));
+          masks.emplace_back(layout.groups[want[k]].has_mask ? static_cast<size_t>(W) : 0, T(0));
         }
         const bool evenodd = !layout.layers[l].stroke && layout.layers[l].fill_rule == svg::FillRule::EvenOdd;
         T* row = bufs.back().data();
@@ -181,6 +192,7 @@ void rasterize_backward_cpu(const RasterLayout& layout, const T* points, const T
     std::vector<T> gcol(L * 4, T(0));
     std::vector<TapeEntry<T>> tape;
     std::vector<Px<T>> st, gst;
+    std::vector<T> smask, gmask;  // per open level: its mask's value / ∂L/∂(that value)
     std::vector<int> chain, row_layers;
     for (int64_t yy = yb; yy < ye; ++yy) {
       const int y = static_cast<int>(yy);
@@ -197,15 +209,24 @@ void rasterize_backward_cpu(const RasterLayout& layout, const T* points, const T
         // Replay the forward at this pixel, recording the tape.
         tape.clear();
         st.assign(1, Px<T>{T(bg.r * bg.a), T(bg.g * bg.a), T(bg.b * bg.a), T(bg.a)});
+        smask.assign(1, T(0));
         chain.clear();
         auto pop = [&] {
           const int gid = chain.back();
-          const T op = T(layout.groups[gid].first);
+          const GroupSpec& gs = layout.groups[gid];
+          const int role = static_cast<int>(gs.role);
           TapeEntry<T> e{Op::Pop, gid};
           e.child = st.back();
+          e.alpha = group_factor(T(gs.opacity), gs.has_mask, smask.back());  // F
           st.pop_back();
+          smask.pop_back();
           e.before = st.back();
-          close_group(e.child.data(), st.back().data(), op);
+          if (role == kContentGroup) {
+            close_group(e.child.data(), st.back().data(), e.alpha);
+          } else {
+            e.slope = mask_value(e.child.data(), role);
+            smask.back() = e.alpha * e.slope;
+          }
           tape.push_back(e);
           chain.pop_back();
         };
@@ -224,6 +245,7 @@ void rasterize_backward_cpu(const RasterLayout& layout, const T* points, const T
           for (size_t k = common; k < want.size(); ++k) {
             chain.push_back(want[k]);
             st.push_back(Px<T>{});
+            smask.push_back(T(0));
             tape.push_back(TapeEntry<T>{Op::Push, want[k]});
           }
           TapeEntry<T> e{Op::Layer, l};
@@ -239,19 +261,33 @@ void rasterize_backward_cpu(const RasterLayout& layout, const T* points, const T
         // Reverse.
         const T* go = grad_out + (static_cast<size_t>(y) * W + x) * 4;
         gst.assign(1, Px<T>{go[0], go[1], go[2], go[3]});
+        gmask.assign(1, T(0));
         for (auto it = tape.rbegin(); it != tape.rend(); ++it) {
           if (it->op == Op::Pop) {
-            const T op = T(layout.groups[it->id].first);
-            const Px<T> g = gst.back();
+            const GroupSpec& gs = layout.groups[it->id];
+            const int role = static_cast<int>(gs.role);
+            const T F = it->alpha;
             Px<T> gc;
-            for (int c = 0; c < 4; ++c) {
-              gst.back()[c] = (T(1) - op * it->child[3]) * g[c];
-              gc[c] = op * g[c];
+            T gF;  // ∂L/∂F
+            if (role == kContentGroup) {
+              const Px<T> g = gst.back();
+              for (int c = 0; c < 4; ++c) {
+                gst.back()[c] = (T(1) - F * it->child[3]) * g[c];
+                gc[c] = F * g[c];
+              }
+              gc[3] -= F * dot4(g, it->before);
+              gF = dot4(g, it->child) - it->child[3] * dot4(g, it->before);
+            } else {
+              // parent's mask value = F · mask_value(child): ∂L/∂(that value) is the parent's gmask.
+              const T gm = gmask.back();
+              mask_value_grad(role, gm * F, gc.data());
+              gF = gm * it->slope;
             }
-            gc[3] -= op * dot4(g, it->before);
             gst.push_back(gc);
+            gmask.push_back(gs.has_mask ? gF * T(gs.opacity) : T(0));
           } else if (it->op == Op::Push) {
             gst.pop_back();
+            gmask.pop_back();
           } else {
             const int l = it->id;
             const LayerSpec& spec = layout.layers[l];

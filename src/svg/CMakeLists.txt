@@ -16,6 +16,7 @@ aniclipart_add_module(svg
     document_size.cpp
     scene_builder.cpp
     shape_emitter.cpp
+    mask_emitter.cpp
     read_svg.cpp
     normalize.cpp
     write_svg.cpp

@@ -132,8 +132,6 @@ double SceneBuilder::length_attr(const pugi::xml_node& el, const char* name, dou
 
 void SceneBuilder::warn_unsupported_properties(const pugi::xml_node& el, const ComputedStyle& s) {
   if (!s.filter.empty()) warnings_.add("filter effects (filter) not applied");
-  if (!s.mask.empty()) warnings_.add("masks (mask) not applied");
-  if (!s.clip_path.empty()) warnings_.add("clipping paths (clip-path) not applied");
   if (!s.paint_order.empty()) warnings_.add("paint-order other than normal not applied");
 }
 
@@ -153,7 +151,7 @@ int SceneBuilder::materialize_opacity_groups() {
   for (PendingGroup& g : opacity_stack_) {
     if (g.index == -2) continue;
     if (g.index == -1) {
-      scene_.opacity_groups.push_back(OpacityGroup{g.id, g.opacity, parent});
+      scene_.opacity_groups.push_back(OpacityGroup{g.id, g.opacity, parent, g.role});
       g.index = static_cast<int>(scene_.opacity_groups.size()) - 1;
     }
     parent = g.index;
@@ -229,7 +227,7 @@ Scene SceneBuilder::build() {
       else warnings_.add("invalid transform attribute ignored");
     }
     if (root_style.opacity < 1) opacity_stack_.push_back({root.attribute("id").value(), static_cast<float>(root_style.opacity), -1});
-    render_children(root, frame, 1);
+    with_masks(root, frame, [&] { render_children(root, frame, 1); });
   }
 
   if (!size) {
@@ -301,37 +299,38 @@ void SceneBuilder::render_element(const pugi::xml_node& el, const Frame& parent,
     if (parse_transform(a.value(), t)) f.ctm = f.ctm * t;
     else warnings_.add("invalid transform attribute ignored");
   }
-  if (shape) {
-    if (!f.style.marker.empty()) warnings_.add("markers (marker-start/mid/end) not drawn");
-    render_shape(el, name, f);
-    return;
-  }
-  if (name == "use") {
-    render_use(el, f, depth);
-    return;
-  }
-  if (name == "svg") {
-    push_group(el, f.style);
-    render_viewport(el, nullptr, f, depth);
-    pop_group();
-    return;
-  }
-  push_group(el, f.style);
-  if (name == "switch") {
-    for (pugi::xml_node c = el.first_child(); c; c = c.next_sibling()) {
-      if (c.type() != pugi::node_element || !conditions_pass(c)) continue;
-      render_element(c, f, depth + 1);
-      break;
+  with_masks(el, f, [&] {
+    if (shape) {
+      if (!f.style.marker.empty()) warnings_.add("markers (marker-start/mid/end) not drawn");
+      render_shape(el, name, f);
+      return;
     }
-  } else {
-    render_children(el, f, depth + 1);
-  }
-  pop_group();
+    if (name == "use") {
+      render_use(el, f, depth);
+      return;
+    }
+    if (name == "svg") {
+      push_group(el, f.style);
+      render_viewport(el, nullptr, f, depth);
+      pop_group();
+      return;
+    }
+    push_group(el, f.style);
+    if (name == "switch") {
+      for (pugi::xml_node c = el.first_child(); c; c = c.next_sibling()) {
+        if (c.type() != pugi::node_element || !conditions_pass(c)) continue;
+        render_element(c, f, depth + 1);
+        break;
+      }
+    } else {
+      render_children(el, f, depth + 1);
+    }
+    pop_group();
+  });
 }
 
 // A nested <svg> (use == nullptr), or a <symbol> / <svg> instanced by the <use> element `*use`:
-// a new viewport with its own viewBox. Clipping to the viewport is not applied: when the content
-// reaches outside it and overflow is not visible, one warning says so.
+// a new viewport with its own viewBox, clipped to the viewport unless overflow is visible.
 void SceneBuilder::render_viewport(const pugi::xml_node& el, const pugi::xml_node* use, const Frame& frame,
                                    int depth) {
   Frame f = frame;
@@ -368,39 +367,13 @@ void SceneBuilder::render_viewport(const pugi::xml_node& el, const pugi::xml_nod
       warnings_.add("invalid viewBox ignored");
     }
   }
-  const size_t first_path = scene_.paths.size();
+  const size_t first_path = scene_.paths.size(), first_group = scene_.opacity_groups.size();
   render_children(el, f, depth + 1);
-  warn_if_viewport_clips(el, frame.ctm * Affine::translate(x, y), w, h, first_path);
-}
-
-// SVG clips a nested viewport's content unless overflow is visible or auto (the UA default for
-// <svg> and <symbol> is hidden). Clipping is not represented in the scene, so content that reaches
-// outside the viewport (w × h in the space `to_canvas` maps to canvas pixels) gets a warning.
-void SceneBuilder::warn_if_viewport_clips(const pugi::xml_node& el, const Affine& to_canvas, double w, double h,
-                                          size_t first_path) {
-  std::string overflow = std::string(trim(el.attribute("overflow").value()));
-  const std::string style = el.attribute("style").value();
-  const size_t k = style.find("overflow");
-  if (k != std::string::npos) {
-    const size_t colon = style.find(':', k), end = style.find(';', k);
-    if (colon != std::string::npos) overflow = std::string(trim(std::string_view(style).substr(colon + 1, end == std::string::npos ? std::string::npos : end - colon - 1)));
-  }
-  if (overflow == "visible" || overflow == "auto") return;
-  if (!(std::fabs(to_canvas.det()) > 0)) return;
-  const Affine back = to_canvas.inverse();
-  const double eps = 1e-6 * std::max(w, h);
-  for (size_t i = first_path; i < scene_.paths.size(); ++i) {
-    const Path& p = scene_.paths[i];
-    const double pad = p.stroke.visible() ? 0.5 * p.stroke_style.width / std::sqrt(std::fabs(to_canvas.det())) : 0;
-    for (const Contour& c : p.contours)
-      for (const Vec2& v : c.points) {
-        const Vec2 q = back.apply(v);
-        if (q.x - pad < -eps || q.y - pad < -eps || q.x + pad > w + eps || q.y + pad > h + eps) {
-          warnings_.add(str_cat("clipping to a nested <", local_name(el), "> viewport not applied"));
-          return;
-        }
-      }
-  }
+  // The viewport clips its content unless overflow is visible or auto (the UA default for <svg>
+  // and <symbol> is hidden).
+  if (!frame.style.overflow_visible)
+    clip_drawn_to_rect(first_path, first_group, frame.ctm * Affine::translate(x, y), 0, 0, w, h,
+                       el.attribute("id").value());
 }
 
 // The <use> graph: a use leads to the uses inside its target's subtree (the target itself

@@ -4,11 +4,13 @@
 
 #include <pugixml.hpp>
 
+#include <functional>
 #include <stdexcept>
 #include <string>
 #include <unordered_map>
 #include <vector>
 
+#include "aniclipart/svg/geometry.h"
 #include "aniclipart/svg/read_svg.h"
 #include "aniclipart/svg/scene.h"
 #include "svg/css_stylesheet.h"
@@ -38,7 +40,8 @@ class SceneBuilder {
   struct PendingGroup {
     std::string id;
     float opacity = 1;
-    int index = -1;  ///< into Scene::opacity_groups once a path inside is emitted
+    int index = -1;  ///< into Scene::opacity_groups once a path inside is emitted (-2: no group)
+    OpacityGroup::Role role = OpacityGroup::Role::Content;
   };
 
   void collect();
@@ -47,8 +50,19 @@ class SceneBuilder {
   void render_use(const pugi::xml_node& el, const Frame& frame, int depth);
   bool use_is_cyclic(const pugi::xml_node& use);
   void render_viewport(const pugi::xml_node& el, const pugi::xml_node* use, const Frame& frame, int depth);
-  void warn_if_viewport_clips(const pugi::xml_node& el, const Affine& to_canvas, double w, double h,
-                              size_t first_path);
+  // Clip paths, masks and viewport clips (mask_emitter.cpp).
+  void with_masks(const pugi::xml_node& el, const Frame& f, const std::function<void()>& content);
+  pugi::xml_node mask_reference(const std::string& value, const char* element_name);
+  ComputedStyle lineage_style(const pugi::xml_node& el);
+  Box user_bbox(size_t first_path, const Affine& ctm) const;
+  void erase_from(size_t first_path, size_t first_group);
+  void render_mask_group(const pugi::xml_node& ref, const Affine& ctm, double vp_w, double vp_h, const Box& bbox);
+  void render_clip_children(const pugi::xml_node& clip, const Frame& f);
+  void clip_to_rect(const Affine& ctm, double x, double y, double w, double h, const std::string& id,
+                    const std::function<void()>& content);
+  void clip_drawn_to_rect(size_t first_path, size_t first_group, const Affine& ctm, double x, double y, double w,
+                          double h, const std::string& id);
+  Path rect_path(const Affine& ctm, double x, double y, double w, double h, const std::string& id) const;
   void render_shape(const pugi::xml_node& el, const std::string& name, const Frame& frame);
   void emit(const pugi::xml_node& el, const std::string& name, std::vector<Contour> contours,
             const Frame& frame);
@@ -74,6 +88,8 @@ class SceneBuilder {
   std::vector<PendingGroup> opacity_stack_;
   std::vector<pugi::xml_node> use_stack_;
   std::unordered_map<const void*, int> use_cycle_state_;
+  std::vector<pugi::xml_node> mask_stack_;  ///< clipPath / mask elements being drawn (cycle guard)
+  bool emitting_clip_ = false;              ///< emit(): a clipPath child (opaque black, clip-rule)
   size_t visited_ = 0;
   size_t points_ = 0;
 };

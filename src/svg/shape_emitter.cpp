@@ -148,6 +148,14 @@ void SceneBuilder::emit(const pugi::xml_node& el, const std::string& name, std::
   path.fill = resolve_paint(f.style.fill, f.style.fill_opacity, contours, f);
   path.stroke = resolve_paint(f.style.stroke, f.style.stroke_opacity, contours, f);
   path.fill_rule = f.style.fill_rule;
+  if (emitting_clip_) {
+    // A clipPath child: only its geometry and clip-rule count.
+    path.fill = Paint{};
+    path.fill.kind = Paint::Kind::Solid;
+    path.fill.color = Rgba{0, 0, 0, 1};
+    path.stroke = Paint{};
+    path.fill_rule = f.style.clip_rule;
+  }
   if (!f.style.visible) {
     // visibility:hidden keeps the geometry (for rigging) but paints nothing.
     path.fill.kind = Paint::Kind::None;
@@ -191,7 +199,7 @@ void SceneBuilder::emit(const pugi::xml_node& el, const std::string& name, std::
   ss.dash_offset = ss.dashes.empty() ? 0 : length_to_px(f.style.dash_offset, fs, diag) * scale;
   if (!std::isfinite(ss.width) || !std::isfinite(ss.dash_offset) || !std::isfinite(dash_sum))
     fail(el, "stroke width or dashes out of range");
-  path.opacity = static_cast<float>(f.style.opacity);
+  path.opacity = emitting_clip_ ? 1.0f : static_cast<float>(f.style.opacity);
   path.opacity_group = materialize_opacity_groups();
   scene_.paths.push_back(std::move(path));
 }

@@ -15,14 +15,14 @@ enum Prop {
   kFill, kFillOpacity, kFillRule, kStroke, kStrokeWidth, kStrokeOpacity, kStrokeLinecap, kStrokeLinejoin,
   kStrokeMiterlimit, kStrokeDasharray, kStrokeDashoffset, kOpacity, kColor, kDisplay, kVisibility,
   kStopColor, kStopOpacity, kFontSize, kFilter, kMask, kClipPath, kMarker, kMarkerStart, kMarkerMid,
-  kMarkerEnd, kPaintOrder, kPropCount
+  kMarkerEnd, kPaintOrder, kClipRule, kMaskType, kOverflow, kPropCount
 };
 
 const char* const kPropNames[kPropCount] = {
     "fill", "fill-opacity", "fill-rule", "stroke", "stroke-width", "stroke-opacity", "stroke-linecap",
     "stroke-linejoin", "stroke-miterlimit", "stroke-dasharray", "stroke-dashoffset", "opacity", "color",
     "display", "visibility", "stop-color", "stop-opacity", "font-size", "filter", "mask", "clip-path",
-    "marker", "marker-start", "marker-mid", "marker-end", "paint-order"};
+    "marker", "marker-start", "marker-mid", "marker-end", "paint-order", "clip-rule", "mask-type", "overflow"};
 
 int prop_index(std::string_view name) {
   for (int i = 0; i < kPropCount; ++i)
@@ -149,6 +149,8 @@ ComputedStyle compute_style(const ComputedStyle& parent, const pugi::xml_node& e
   s.filter.clear();
   s.mask.clear();
   s.clip_path.clear();
+  s.mask_type_alpha = false;
+  s.overflow_visible = false;
 
   std::array<Winner, kPropCount> win{};
   // Tier 0: presentation attributes.
@@ -206,6 +208,8 @@ ComputedStyle compute_style(const ComputedStyle& parent, const pugi::xml_node& e
         case kFilter: s.filter = parent.filter; break;
         case kMask: s.mask = parent.mask; break;
         case kClipPath: s.clip_path = parent.clip_path; break;
+        case kMaskType: s.mask_type_alpha = parent.mask_type_alpha; break;
+        case kOverflow: s.overflow_visible = parent.overflow_visible; break;
         default: break;  // inherited properties already hold the parent's value
       }
       continue;
@@ -277,6 +281,21 @@ ComputedStyle compute_style(const ComputedStyle& parent, const pugi::xml_node& e
       case kFilter: s.filter = v == "none" ? "" : v; break;
       case kMask: s.mask = v == "none" ? "" : v; break;
       case kClipPath: s.clip_path = v == "none" ? "" : v; break;
+      case kClipRule:
+        if (v == "nonzero") s.clip_rule = FillRule::NonZero;
+        else if (v == "evenodd") s.clip_rule = FillRule::EvenOdd;
+        else ok = false;
+        break;
+      case kMaskType:
+        if (v == "alpha") s.mask_type_alpha = true;
+        else if (v == "luminance") s.mask_type_alpha = false;
+        else ok = false;
+        break;
+      case kOverflow:
+        if (v == "visible" || v == "auto") s.overflow_visible = true;
+        else if (v == "hidden" || v == "scroll" || v == "clip") s.overflow_visible = false;
+        else ok = false;
+        break;
       case kMarker: case kMarkerStart: case kMarkerMid: case kMarkerEnd:
         if (v != "none") s.marker = v;
         break;

@@ -44,12 +44,15 @@ struct ComputedStyle {
   Rgba color{0, 0, 0, 1};
   bool visible = true;
   double font_size = 12;  ///< px
+  FillRule clip_rule = FillRule::NonZero;
   // Not inherited.
   double opacity = 1;
   bool display = true;
   PaintSpec stop_color{PaintSpec::Kind::Color, Rgba{0, 0, 0, 1}, {}, PaintSpec::Kind::None, {}, false};
   double stop_opacity = 1;
-  std::string filter, mask, clip_path, marker;  ///< non-"none" values of unsupported properties
+  std::string filter, mask, clip_path, marker;  ///< non-"none" values (url(#id) references)
+  bool mask_type_alpha = false;                 ///< mask-type: alpha (default luminance)
+  bool overflow_visible = false;                ///< overflow: visible or auto (viewports are not clipped)
   std::string paint_order;                      ///< non-"normal" paint-order
 };
 

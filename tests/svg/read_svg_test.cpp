@@ -179,8 +179,8 @@ TEST(read_svg_string, one_warning_per_unsupported_kind_with_counts) {
       "<image> elements not rendered (1 occurrence)",
       "<foreignObject> elements not rendered (1 occurrence)",
       "filter effects (filter) not applied (1 occurrence)",
-      "clipping paths (clip-path) not applied (1 occurrence)",
-      "masks (mask) not applied (1 occurrence)",
+      "clip-path references a missing or non-<clipPath> element (ignored) (1 occurrence)",
+      "mask references a missing or non-<mask> element (ignored) (1 occurrence)",
       "paint server <pattern> not supported (fallback colour or none used) (1 occurrence)",
       "markers (marker-start/mid/end) not drawn (1 occurrence)",
       "unknown element <blink> ignored (1 occurrence)",
@@ -343,19 +343,78 @@ TEST(read_svg_file, reads_the_test_data) {
   EXPECT_EQ(s.paths.size(), 4u);
 }
 
-TEST(read_svg_string, nested_viewport_clipping_is_warned_when_content_overflows) {
-  // A 20×20 nested viewport; the circle reaches outside it. Clipping is not represented, so the
-  // parser says so instead of losing it silently.
+TEST(read_svg_string, nested_viewports_clip_their_content_when_it_overflows) {
+  using Role = OpacityGroup::Role;
+  // A 20×20 nested viewport; the circle reaches outside it: the circle goes into a host group whose
+  // alpha mask is the viewport rectangle (in canvas pixels).
   const std::string over = "<svg x='10' y='10' width='20' height='20'><circle cx='15' cy='15' r='10'/></svg>";
   Scene s = read(doc(over));
-  ASSERT_EQ(s.warnings.size(), 1u);
-  EXPECT_NE(s.warnings[0].find("clipping to a nested <svg> viewport not applied"), std::string::npos);
-  s = read(doc("<svg x='10' y='10' width='20' height='20' overflow='visible'><circle cx='15' cy='15' r='10'/></svg>"));
   EXPECT_TRUE(s.warnings.empty());
-  s = read(doc("<svg x='10' y='10' width='20' height='20' viewBox='0 0 10 10'><circle cx='5' cy='5' r='4'/></svg>"));
-  EXPECT_TRUE(s.warnings.empty());
+  ASSERT_EQ(s.paths.size(), 2u);
+  ASSERT_EQ(s.opacity_groups.size(), 2u);
+  const int host = s.paths[0].opacity_group;
+  ASSERT_GE(host, 0);
+  EXPECT_EQ(s.opacity_groups[host].role, Role::Content);
+  EXPECT_EQ(s.opacity_groups[host].opacity, 1.0f);
+  const int mask = s.paths[1].opacity_group;
+  EXPECT_EQ(s.opacity_groups[mask].role, Role::MaskAlpha);
+  EXPECT_EQ(s.opacity_groups[mask].parent, host);
+  EXPECT_EQ(s.paths[1].element, "clip-rect");
+  EXPECT_EQ(s.paths[1].contours[0].points[0], (Vec2{10, 10}));
+  EXPECT_EQ(s.paths[1].contours[0].points[6], (Vec2{30, 30}));
+  // overflow visible, or content inside the viewport: no clip, no group.
+  for (const char* body :
+       {"<svg x='10' y='10' width='20' height='20' overflow='visible'><circle cx='15' cy='15' r='10'/></svg>",
+        "<svg x='10' y='10' width='20' height='20' viewBox='0 0 10 10'><circle cx='5' cy='5' r='4'/></svg>"}) {
+    s = read(doc(body));
+    EXPECT_EQ(s.paths.size(), 1u) << body;
+    EXPECT_TRUE(s.opacity_groups.empty()) << body;
+  }
   s = read(doc("<defs><symbol id='s' viewBox='0 0 10 10'><rect x='-2' width='10' height='10'/></symbol></defs>"
                "<use href='#s' width='20' height='20'/>"));
-  ASSERT_EQ(s.warnings.size(), 1u);
-  EXPECT_NE(s.warnings[0].find("<symbol>"), std::string::npos);
+  ASSERT_EQ(s.paths.size(), 2u);
+  EXPECT_EQ(s.paths[1].element, "clip-rect");
+}
+
+TEST(read_svg_string, clip_paths_become_alpha_masks_of_opaque_black_shapes) {
+  using Role = OpacityGroup::Role;
+  const Scene s = read(doc(
+      "<clipPath id='c' clipPathUnits='objectBoundingBox' transform='translate(0.5 0)'>"
+      "<rect width='0.5' height='1' fill='red' stroke='blue' clip-rule='evenodd'/><text>x</text></clipPath>"
+      "<g transform='translate(10 0)' clip-path='url(#c)'><rect id='a' width='40' height='20' fill='green'/></g>"));
+  ASSERT_EQ(s.paths.size(), 2u);
+  const Path& clip = s.paths[1];
+  EXPECT_EQ(clip.fill.kind, Paint::Kind::Solid);
+  EXPECT_EQ(clip.fill.color, (Rgba{0, 0, 0, 1}));
+  EXPECT_FALSE(clip.stroke.visible());
+  EXPECT_EQ(clip.fill_rule, FillRule::EvenOdd);
+  // bbox units (box 0,0,40,20 in the g's user space), then the clipPath's transform (user units),
+  // then the g's transform: (0,0) → (0,0) → (0.5,0) → (10.5,0); (0.5,0) → (20,0) → (30.5,0).
+  EXPECT_EQ(clip.contours[0].points[0], (Vec2{10.5, 0}));
+  EXPECT_EQ(clip.contours[0].points[3], (Vec2{30.5, 0}));
+  const OpacityGroup& mask = s.opacity_groups[clip.opacity_group];
+  EXPECT_EQ(mask.role, Role::MaskAlpha);
+  EXPECT_EQ(mask.parent, s.paths[0].opacity_group);
+  // A clip that draws nothing hides the element; a missing one is ignored with a warning.
+  EXPECT_TRUE(read(doc("<clipPath id='e'/><rect width='4' height='4' clip-path='url(#e)'/>")).paths.empty());
+  const Scene m = read(doc("<rect width='4' height='4' clip-path='url(#nope)'/>"));
+  EXPECT_EQ(m.paths.size(), 1u);
+  EXPECT_EQ(m.warnings.size(), 1u);
+  // A clipPath that references itself: the recursive reference is dropped, the clip applies.
+  const Scene r = read(doc("<clipPath id='c' clip-path='url(#c)'><rect width='2' height='2'/></clipPath>"
+                           "<rect width='4' height='4' clip-path='url(#c)'/>"));
+  EXPECT_EQ(r.paths.size(), 2u);
+}
+
+TEST(read_svg_string, masks_are_luminance_or_alpha_groups_clipped_to_their_region) {
+  using Role = OpacityGroup::Role;
+  const Scene s = read(doc("<mask id='m'><rect width='10' height='10' fill='white'/></mask>"
+                           "<mask id='a' mask-type='alpha'><rect width='10' height='10'/></mask>"
+                           "<rect width='10' height='10' mask='url(#m)'/><rect width='10' height='10' mask='url(#a)'/>"));
+  // rect, mask content, mask region rect; twice.
+  ASSERT_EQ(s.paths.size(), 6u);
+  EXPECT_EQ(s.opacity_groups[s.opacity_groups[s.paths[1].opacity_group].parent].role, Role::MaskLuminance);
+  EXPECT_EQ(s.paths[2].element, "clip-rect");
+  EXPECT_EQ(s.paths[2].contours[0].points[0], (Vec2{-1, -1}));  // -10% of the 10 × 10 box
+  EXPECT_EQ(s.opacity_groups[s.opacity_groups[s.paths[4].opacity_group].parent].role, Role::MaskAlpha);
 }

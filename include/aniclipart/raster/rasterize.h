@@ -30,6 +30,15 @@ struct LayerSpec {
   svg::Paint paint;                  ///< the paint, gradients mapped to output pixels
 };
 
+/// A group of the layout: a scene OpacityGroup, or the group of one element painted with both fill
+/// and stroke and opacity below 1.
+struct GroupSpec {
+  float opacity = 1;
+  int parent = -1;
+  svg::OpacityGroup::Role role = svg::OpacityGroup::Role::Content;
+  bool has_mask = false;  ///< true: one child group is this group's mask (it multiplies this one)
+};
+
 /// The static structure of a scene for rasterization; the moving parts (points, colours) are tensors.
 struct RasterLayout {
   int width = 0, height = 0;
@@ -39,7 +48,7 @@ struct RasterLayout {
   svg::Rgba background{0, 0, 0, 0};
   std::vector<std::vector<ContourSpan>> paths;   ///< per scene path
   std::vector<LayerSpec> layers;
-  std::vector<std::pair<float, int>> groups;     ///< (opacity, parent) per opacity group
+  std::vector<GroupSpec> groups;
   int64_t point_count = 0;
 };
 

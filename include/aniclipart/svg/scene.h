@@ -112,11 +112,20 @@ struct Contour {
   size_t segment_count() const { return points.empty() ? 0 : (points.size() - 1) / 3; }
 };
 
-/// A group whose opacity is below 1: its paths are composited together, then faded as one.
+/// A group composited on its own: its paths are composited together, then faded as one (opacity
+/// below 1) and/or masked. A group of role MaskAlpha or MaskLuminance is not painted: it is the
+/// mask of its parent group. Its paths are composited like any others, the result is reduced to one
+/// value per pixel (alpha, or the luminance 0.2125 R + 0.7154 G + 0.0721 B of the premultiplied
+/// colour), and the parent group is multiplied by it when it closes. A group has at most one
+/// mask child, and its mask's paths come after all its other paths. Clip paths are alpha masks
+/// whose paths are opaque black fills (the clip-rule as fill rule); a nested viewport's clip is
+/// one such rectangle. Mask paths are ordinary paths: they move with everything else.
 struct OpacityGroup {
+  enum class Role { Content, MaskAlpha, MaskLuminance };
   std::string id;
   float opacity = 1;
-  int parent = -1;  ///< enclosing opacity group, or -1
+  int parent = -1;  ///< enclosing group, or -1
+  Role role = Role::Content;
 };
 
 /// One painted element: an SVG shape (path, rect, circle, …) resolved to cubic contours.
