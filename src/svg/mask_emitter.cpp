@@ -105,7 +105,7 @@ void SceneBuilder::with_masks(const pugi::xml_node& el, const Frame& f, const st
   // is drawn after it.
   auto hosted = [&](const pugi::xml_node& ref, const std::function<void()>& inner) {
     const size_t first_path = scene_.paths.size(), first_group = scene_.opacity_groups.size();
-    opacity_stack_.push_back({el.attribute("id").value(), 1, -1, OpacityGroup::Role::Content});
+    opacity_stack_.push_back({"", 1, -1, OpacityGroup::Role::Content, static_cast<int>(groups_.size())});
     inner();
     if (scene_.paths.size() > first_path) {
       const Box bbox = user_bbox(first_path, f.ctm);
@@ -131,7 +131,10 @@ void SceneBuilder::render_mask_group(const pugi::xml_node& ref, const Affine& ct
   const OpacityGroup::Role role = is_clip || ref_style.mask_type_alpha ? OpacityGroup::Role::MaskAlpha
                                                                        : OpacityGroup::Role::MaskLuminance;
   mask_stack_.push_back(ref);
-  opacity_stack_.push_back({ref.attribute("id").value(), 1, -1, role});
+  // The mask's id: its element's, or (SVG written by write_svg) the source id it recorded.
+  const pugi::xml_attribute source_id = ref.attribute("aniclipart:id");
+  opacity_stack_.push_back({source_id ? source_id.value() : ref.attribute("id").value(), 1, -1, role,
+                            static_cast<int>(groups_.size())});
   Frame mf;
   mf.style = ref_style;
   mf.vp_w = vp_w;
@@ -169,6 +172,13 @@ void SceneBuilder::render_mask_group(const pugi::xml_node& ref, const Affine& ct
         rw *= bbox.width(), rh *= bbox.height();
       }
       if (!(rw > 0) || !(rh > 0)) return;
+      Frame cf = mf;
+      cf.style.clip_path.clear();
+      cf.style.mask.clear();
+      if (ref.attribute("aniclipart:region")) {  // written by write_svg: the region clip is among the paths
+        render_children(ref, cf, 1);
+        return;
+      }
       clip_to_rect(ctm, rx, ry, rw, rh, ref.attribute("id").value(), [&] {
         Frame cf = mf;
         cf.style.clip_path.clear();
@@ -234,10 +244,11 @@ void SceneBuilder::render_clip_children(const pugi::xml_node& clip, const Frame&
 void SceneBuilder::clip_to_rect(const Affine& ctm, double x, double y, double w, double h, const std::string& id,
                                 const std::function<void()>& content) {
   const size_t first_path = scene_.paths.size(), first_group = scene_.opacity_groups.size();
-  opacity_stack_.push_back({id, 1, -1, OpacityGroup::Role::Content});
+  const int depth = static_cast<int>(groups_.size());
+  opacity_stack_.push_back({"", 1, -1, OpacityGroup::Role::Content, depth});
   content();
   if (scene_.paths.size() > first_path) {
-    opacity_stack_.push_back({id, 1, -1, OpacityGroup::Role::MaskAlpha});
+    opacity_stack_.push_back({id, 1, -1, OpacityGroup::Role::MaskAlpha, depth});
     Path p = rect_path(ctm, x, y, w, h, id);
     p.opacity_group = materialize_opacity_groups();
     scene_.paths.push_back(std::move(p));
@@ -275,14 +286,24 @@ void SceneBuilder::clip_drawn_to_rect(size_t first_path, size_t first_group, con
   int parent = -1;
   for (const PendingGroup& g : opacity_stack_)
     if (g.index >= 0) parent = g.index;
-  const int host = static_cast<int>(scene_.opacity_groups.size());
-  scene_.opacity_groups.push_back(OpacityGroup{id, 1, parent, OpacityGroup::Role::Content});
-  for (size_t g = first_group; g < static_cast<size_t>(host); ++g)
+  // The host goes where it would have been made had it been opened first (index first_group), so
+  // that the groups keep the order in which reading write_svg's output creates them.
+  const int host = static_cast<int>(first_group);
+  const int depth = static_cast<int>(groups_.size());
+  auto shift = [&](int& g) {
+    if (g >= host) ++g;
+  };
+  for (size_t g = first_group; g < scene_.opacity_groups.size(); ++g) shift(scene_.opacity_groups[g].parent);
+  for (size_t i = first_path; i < scene_.paths.size(); ++i) shift(scene_.paths[i].opacity_group);
+  for (PendingGroup& g : opacity_stack_) shift(g.index);
+  scene_.opacity_groups.insert(scene_.opacity_groups.begin() + host,
+                               OpacityGroup{"", 1, parent, OpacityGroup::Role::Content, depth});
+  for (size_t g = first_group + 1; g < scene_.opacity_groups.size(); ++g)
     if (scene_.opacity_groups[g].parent == parent) scene_.opacity_groups[g].parent = host;
   for (size_t i = first_path; i < scene_.paths.size(); ++i)
     if (scene_.paths[i].opacity_group == parent) scene_.paths[i].opacity_group = host;
-  const int mask = host + 1;
-  scene_.opacity_groups.push_back(OpacityGroup{id, 1, host, OpacityGroup::Role::MaskAlpha});
+  const int mask = static_cast<int>(scene_.opacity_groups.size());
+  scene_.opacity_groups.push_back(OpacityGroup{id, 1, host, OpacityGroup::Role::MaskAlpha, depth});
   scene_.paths.push_back(rect_path(ctm, x, y, w, h, id));
   scene_.paths.back().opacity_group = mask;
 }

@@ -137,7 +137,10 @@ void SceneBuilder::warn_unsupported_properties(const pugi::xml_node& el, const C
 
 void SceneBuilder::push_group(const pugi::xml_node& el, const ComputedStyle& s) {
   groups_.push_back(el.attribute("id").value());
-  if (s.opacity < 1) opacity_stack_.push_back({el.attribute("id").value(), static_cast<float>(s.opacity), -1});
+  const int depth = static_cast<int>(groups_.size()) - 1;
+  if (s.opacity < 1)
+    opacity_stack_.push_back({el.attribute("id").value(), static_cast<float>(s.opacity), -1,
+                              OpacityGroup::Role::Content, depth});
   else opacity_stack_.push_back({"", 1, -2});  // placeholder: no opacity group
 }
 
@@ -151,7 +154,7 @@ int SceneBuilder::materialize_opacity_groups() {
   for (PendingGroup& g : opacity_stack_) {
     if (g.index == -2) continue;
     if (g.index == -1) {
-      scene_.opacity_groups.push_back(OpacityGroup{g.id, g.opacity, parent, g.role});
+      scene_.opacity_groups.push_back(OpacityGroup{g.id, g.opacity, parent, g.role, g.depth});
       g.index = static_cast<int>(scene_.opacity_groups.size()) - 1;
     }
     parent = g.index;
@@ -226,7 +229,9 @@ Scene SceneBuilder::build() {
       if (parse_transform(a.value(), t)) frame.ctm = frame.ctm * t;
       else warnings_.add("invalid transform attribute ignored");
     }
-    if (root_style.opacity < 1) opacity_stack_.push_back({root.attribute("id").value(), static_cast<float>(root_style.opacity), -1});
+    if (root_style.opacity < 1)
+      opacity_stack_.push_back({root.attribute("id").value(), static_cast<float>(root_style.opacity), -1,
+                                OpacityGroup::Role::Content, 0});
     with_masks(root, frame, [&] { render_children(root, frame, 1); });
   }
 
@@ -315,7 +320,9 @@ void SceneBuilder::render_element(const pugi::xml_node& el, const Frame& parent,
       pop_group();
       return;
     }
-    push_group(el, f.style);
+    // A mask host written by write_svg: the host group itself comes from with_masks above.
+    const bool host = name == "g" && el.attribute("aniclipart:host");
+    if (!host) push_group(el, f.style);
     if (name == "switch") {
       for (pugi::xml_node c = el.first_child(); c; c = c.next_sibling()) {
         if (c.type() != pugi::node_element || !conditions_pass(c)) continue;
@@ -325,7 +332,7 @@ void SceneBuilder::render_element(const pugi::xml_node& el, const Frame& parent,
     } else {
       render_children(el, f, depth + 1);
     }
-    pop_group();
+    if (!host) pop_group();
   });
 }
 

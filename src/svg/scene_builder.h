@@ -42,6 +42,7 @@ class SceneBuilder {
     float opacity = 1;
     int index = -1;  ///< into Scene::opacity_groups once a path inside is emitted (-2: no group)
     OpacityGroup::Role role = OpacityGroup::Role::Content;
+    int depth = -1;  ///< OpacityGroup::depth
   };
 
   void collect();

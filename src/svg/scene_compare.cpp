@@ -109,7 +109,11 @@ bool scenes_equal(const Scene& a, const Scene& b, std::string* difference) {
     const std::string w = at("opacity_groups", i);
     if (!d.eq(w + ".id", a.opacity_groups[i].id, b.opacity_groups[i].id) ||
         !d.eq(w + ".opacity", a.opacity_groups[i].opacity, b.opacity_groups[i].opacity) ||
-        !d.eq(w + ".parent", a.opacity_groups[i].parent, b.opacity_groups[i].parent))
+        !d.eq(w + ".parent", a.opacity_groups[i].parent, b.opacity_groups[i].parent) ||
+        !d.eq(w + ".role", static_cast<int>(a.opacity_groups[i].role), static_cast<int>(b.opacity_groups[i].role)) ||
+        // depth −1 means "not recorded" (hand-made scenes): it matches any depth.
+        (a.opacity_groups[i].depth >= 0 && b.opacity_groups[i].depth >= 0 &&
+         !d.eq(w + ".depth", a.opacity_groups[i].depth, b.opacity_groups[i].depth)))
       return false;
   }
   for (size_t i = 0; i < a.warnings.size(); ++i)

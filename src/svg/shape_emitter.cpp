@@ -162,6 +162,7 @@ void SceneBuilder::emit(const pugi::xml_node& el, const std::string& name, std::
     path.stroke.kind = Paint::Kind::None;
     path.fill.gradient = Gradient{};
     path.stroke.gradient = Gradient{};
+    path.fill.color = path.stroke.color = Rgba{};  // unused by kind None (and so not written)
   }
 
   const bool identity = f.ctm == Affine{};

@@ -172,30 +172,61 @@ void put_path_data(std::string& o, const std::vector<Contour>& contours) {
   }
 }
 
+// One level of <g> / <mask> nesting around a path.
 struct Frame {
+  enum Kind { Plain, Opacity, Host, Mask };
   std::string id;
-  int opacity_group;  // -1: plain group
-  bool operator==(const Frame& f) const { return id == f.id && opacity_group == f.opacity_group; }
+  int group;  // -1: a plain group (a Path::groups entry without an opacity group)
+  Kind kind;
+  bool operator==(const Frame& f) const { return id == f.id && group == f.group && kind == f.kind; }
 };
 
-std::vector<Frame> frames_of(const Path& p, const Scene& s) {
+// For each group, its mask child (-1: none).
+std::vector<int> mask_children(const Scene& s) {
+  std::vector<int> m(s.opacity_groups.size(), -1);
+  for (size_t g = 0; g < s.opacity_groups.size(); ++g) {
+    const OpacityGroup& og = s.opacity_groups[g];
+    if (og.role != OpacityGroup::Role::Content && og.parent >= 0 && og.parent < static_cast<int>(m.size()))
+      m[static_cast<size_t>(og.parent)] = static_cast<int>(g);
+  }
+  return m;
+}
+
+// The frames around a path, outermost first: its Path::groups entries merged with its group chain.
+// A content group is the entry Path::groups[depth] (or, with depth unknown, the entry with its id);
+// mask groups and mask hosts are frames of their own, placed before entry `depth`.
+std::vector<Frame> frames_of(const Path& p, const Scene& s, const std::vector<int>& masks) {
   std::vector<int> chain;
   for (int g = p.opacity_group; g >= 0 && g < static_cast<int>(s.opacity_groups.size()) && chain.size() < 10000;
        g = s.opacity_groups[static_cast<size_t>(g)].parent)
     chain.insert(chain.begin(), g);
+  auto group = [&](size_t j) -> const OpacityGroup& { return s.opacity_groups[static_cast<size_t>(chain[j])]; };
+  auto structural = [&](size_t j) {
+    return group(j).role != OpacityGroup::Role::Content || masks[static_cast<size_t>(chain[j])] >= 0;
+  };
+  auto structural_frame = [&](size_t j) {
+    return Frame{group(j).id, chain[j], group(j).role != OpacityGroup::Role::Content ? Frame::Mask : Frame::Host};
+  };
   std::vector<Frame> frames;
   size_t j = 0;
-  for (const std::string& id : p.groups) {
-    if (j < chain.size() && s.opacity_groups[static_cast<size_t>(chain[j])].id == id) {
-      frames.push_back({id, chain[j]});
-      ++j;
-    } else {
-      frames.push_back({id, -1});
-    }
+  for (size_t i = 0; i <= p.groups.size(); ++i) {
+    // Groups before entry i: mask groups, hosts, and content groups of no container (the root's).
+    while (j < chain.size() && group(j).depth == static_cast<int>(i) &&
+           (structural(j) || i == p.groups.size() || group(j).id != p.groups[i]))
+      frames.push_back(structural(j) ? structural_frame(j) : Frame{group(j).id, chain[j], Frame::Opacity}), ++j;
+    if (i == p.groups.size()) break;
+    const std::string& id = p.groups[i];
+    const bool match = j < chain.size() && !structural(j) && group(j).id == id &&
+                       (group(j).depth == static_cast<int>(i) || group(j).depth < 0);
+    if (match) frames.push_back({id, chain[j++], Frame::Opacity});
+    else frames.push_back({id, -1, Frame::Plain});
   }
-  for (; j < chain.size(); ++j) frames.push_back({s.opacity_groups[static_cast<size_t>(chain[j])].id, chain[j]});
+  for (; j < chain.size(); ++j)
+    frames.push_back(structural(j) ? structural_frame(j) : Frame{group(j).id, chain[j], Frame::Opacity});
   return frames;
 }
+
+std::string mask_id(size_t group, const std::string& prefix) { return prefix + "aniclipart-mask-" + std::to_string(group); }
 
 }  // namespace
 
@@ -211,24 +242,40 @@ std::string write_svg(const Scene& scene, const SvgWriteHooks& hooks) {
   GradientTable table;
   std::string body = hooks.body_prefix;
   std::vector<Frame> open;
+  const std::vector<int> masks = mask_children(scene);
+  auto close = [&] {
+    body += open.back().kind == Frame::Mask ? "</mask>\n" : "</g>\n";
+    open.pop_back();
+  };
   for (size_t path_index = 0; path_index < scene.paths.size(); ++path_index) {
     const Path& p = scene.paths[path_index];
-    const std::vector<Frame> frames = frames_of(p, scene);
+    const std::vector<Frame> frames = frames_of(p, scene, masks);
     size_t k = 0;
     while (k < open.size() && k < frames.size() && open[k] == frames[k]) ++k;
-    while (open.size() > k) {
-      open.pop_back();
-      body += "</g>\n";
-    }
+    while (open.size() > k) close();
     for (; k < frames.size(); ++k) {
-      body += "<g";
-      if (!frames[k].id.empty()) body += " id=\"" + escape(frames[k].id) + "\"";
-      if (frames[k].opacity_group >= 0)
-        body += " opacity=\"" +
-                num(static_cast<double>(scene.opacity_groups[static_cast<size_t>(frames[k].opacity_group)].opacity)) +
-                "\"";
-      body += ">\n";
-      open.push_back(frames[k]);
+      const Frame& fr = frames[k];
+      const OpacityGroup* og = fr.group >= 0 ? &scene.opacity_groups[static_cast<size_t>(fr.group)] : nullptr;
+      if (fr.kind == Frame::Mask) {
+        // Mask content in canvas pixels; its region is unbounded here (a region clip, when the
+        // source had one, is among the mask's paths).
+        body += "<mask id=\"" + mask_id(static_cast<size_t>(fr.group), hooks.id_prefix) + "\"";
+        if (!fr.id.empty()) body += " aniclipart:id=\"" + escape(fr.id) + "\"";
+        body += std::string(" mask-type=\"") + (og->role == OpacityGroup::Role::MaskAlpha ? "alpha" : "luminance") +
+                "\" maskUnits=\"userSpaceOnUse\" maskContentUnits=\"userSpaceOnUse\" x=\"-1e7\" y=\"-1e7\" "
+                "width=\"2e7\" height=\"2e7\" aniclipart:region=\"none\">\n";
+      } else {
+        body += "<g";
+        if (!fr.id.empty()) body += " id=\"" + escape(fr.id) + "\"";
+        if (fr.kind == Frame::Host) {
+          body += " aniclipart:host=\"\" mask=\"url(#" +
+                  mask_id(static_cast<size_t>(masks[static_cast<size_t>(fr.group)]), hooks.id_prefix) + ")\"";
+        }
+        if (og && (fr.kind == Frame::Opacity || og->opacity != 1))
+          body += " opacity=\"" + num(static_cast<double>(og->opacity)) + "\"";
+        body += ">\n";
+      }
+      open.push_back(fr);
     }
     body += "<path";
     if (!p.id.empty()) body += " id=\"" + escape(p.id) + "\"";
@@ -256,10 +303,7 @@ std::string write_svg(const Scene& scene, const SvgWriteHooks& hooks) {
     const std::string children = hooks.path_children ? hooks.path_children(path_index) : "";
     body += children.empty() ? "/>\n" : ">\n" + children + "</path>\n";
   }
-  while (!open.empty()) {
-    open.pop_back();
-    body += "</g>\n";
-  }
+  while (!open.empty()) close();
   std::string o = "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n";
   // The reader parses the root's numbers in single precision and converts units in double, as
   // librsvg does. A size that is a float in px gets a matching viewBox; any other (e.g. 400pt =

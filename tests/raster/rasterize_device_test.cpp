@@ -32,6 +32,11 @@ TEST(rasterize_device, host_backend_equals_cpu_kernels_in_float_with_fixed_piece
   compare_with_cpu<float>(make_case(mixed_scene(), 64, 53, 2, at::kFloat, 6), 1e-6, 1e-4);
 }
 
+TEST(rasterize_device, host_backend_equals_cpu_kernels_with_clip_paths_and_masks) {
+  compare_with_cpu<double>(make_case(test::masked_scene(), 40, 36, 3, at::kDouble), 1e-12, 1e-10);
+  compare_with_cpu<float>(make_case(test::masked_scene(), 53, 47, 2, at::kFloat, 6), 1e-6, 1e-4);
+}
+
 TEST(rasterize_device, backward_split_into_runs_by_the_tape_budget_gives_the_same_gradients) {
   // A 1-byte budget sends every frame through its own run (fresh backend, its own tape).
   compare_with_cpu<double>(make_case(mixed_scene(), 48, 40, 3, at::kDouble), 1e-12, 1e-10, 1);

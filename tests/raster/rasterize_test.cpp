@@ -12,6 +12,7 @@
 using namespace aniclipart;
 using test::circle_contour;
 using test::filled;
+using test::masked_scene;
 using test::open_contour;
 using test::polygon_contour;
 using test::scene_of;
@@ -155,6 +156,36 @@ TEST(rasterize, gradient_with_near_degenerate_segments) {
   svg::Contour c = polygon_contour({{4.3, 4.2}, {19.6, 5.1}, {19.6 + 1e-7, 5.1 + 1e-7}, {18.2, 19.3}, {5.1, 17.7}});
   c.points[2] = c.points[3];  // a cubic with coincident control points
   expect_close(check_gradients(scene_of(24, 24, {filled(c, solid(0.5f, 0.5f, 0.5f))}), 24));
+}
+
+TEST(rasterize, gradient_through_clip_paths_and_masks_matches_finite_differences) {
+  // Points of the masked paths, of the clip and mask shapes (nested clip, evenodd clip, luminance
+  // mask with a gradient and a translucent grey), and every layer colour.
+  expect_close(check_gradients(masked_scene(), 40, 8, 600));
+}
+
+TEST(rasterize, clip_and_mask_values_at_pixels) {
+  using Role = svg::OpacityGroup::Role;
+  // A 10 × 10 red square, clipped to its left half (x < 5): alpha 1 there, 0 to the right, and a
+  // pixel straddling the clip edge at x = 5.5 half covered.
+  svg::Scene s = scene_of(10, 10, {filled(polygon_contour({{0, 0}, {10, 0}, {10, 10}, {0, 10}}), solid(1, 0, 0)),
+                                   filled(polygon_contour({{0, 0}, {5.5, 0}, {5.5, 10}, {0, 10}}), solid(0, 0, 0))});
+  s.opacity_groups = {{"host", 1, -1, Role::Content}, {"clip", 1, 0, Role::MaskAlpha}};
+  s.paths[0].opacity_group = 0;
+  s.paths[1].opacity_group = 1;
+  at::Tensor img = raster::render_scene(s, raster::fit_options(s, 10, 10));
+  EXPECT_NEAR(img[3][2][3].item<float>(), 1, 1e-6);
+  EXPECT_NEAR(img[3][5][3].item<float>(), 0.5, 1e-6);
+  EXPECT_NEAR(img[3][7][3].item<float>(), 0, 1e-6);
+  EXPECT_NEAR(img[3][2][0].item<float>(), 1, 1e-6);
+  // A luminance mask of grey 0.5 (opaque): half the red.
+  s.opacity_groups[1].role = Role::MaskLuminance;
+  s.paths[1].fill = solid(0.5f, 0.5f, 0.5f);
+  img = raster::render_scene(s, raster::fit_options(s, 10, 10));
+  EXPECT_NEAR(img[3][2][3].item<float>(), 0.5, 1e-6);
+  EXPECT_NEAR(img[3][2][0].item<float>(), 0.5, 1e-6);
+  // A mask that covers nothing of a pixel hides it: no mask layer there at all.
+  EXPECT_NEAR(img[3][8][3].item<float>(), 0, 1e-6);
 }
 
 TEST(rasterize, forward_equals_render_scene_and_batches_frames) {

@@ -129,4 +129,52 @@ inline svg::Scene mixed_scene() {
   return s;
 }
 
+/// Clip paths and masks (40 × 36): a translucent group clipped by an evenodd alpha mask whose own
+/// group is clipped again (nested clip); a fill + stroke under a luminance mask of a gradient and a
+/// grey shape; a path whose clip covers only part of it; a masked path inside an opacity group.
+inline svg::Scene masked_scene() {
+  using Role = svg::OpacityGroup::Role;
+  std::vector<svg::Path> paths;
+  svg::Scene s;
+  auto group = [&](const char* id, float opacity, int parent, Role role) {
+    s.opacity_groups.push_back({id, opacity, parent, role});
+    return static_cast<int>(s.opacity_groups.size()) - 1;
+  };
+  auto add = [&](svg::Path p, int g) {
+    p.opacity_group = g;
+    s.paths.push_back(std::move(p));
+  };
+  // 1. group g0 (opacity 0.8): two paths; clip g1 (alpha): an evenodd pair of black shapes, whose
+  //    own clip g2 (alpha) is a circle.
+  const int g0 = group("clipped", 0.8f, -1, Role::Content);
+  add(filled(circle_contour(12.2, 12.7, 8.3), solid(0.9f, 0.2f, 0.1f, 0.9f)), g0);
+  add(filled(polygon_contour({{6.1, 16.2}, {24.3, 9.8}, {19.7, 25.1}}), solid(0.1f, 0.4f, 0.9f, 0.7f)), g0);
+  const int g1 = group("clip1", 1, g0, Role::MaskAlpha);
+  svg::Path clip = filled(polygon_contour({{3.4, 4.2}, {22.8, 5.1}, {21.6, 23.3}, {4.9, 22.1}}), solid(0, 0, 0));
+  clip.contours.push_back(polygon_contour({{9.3, 9.8}, {15.6, 10.4}, {12.7, 16.9}}));
+  clip.fill_rule = svg::FillRule::EvenOdd;
+  add(clip, g1);
+  const int g2 = group("clip2", 1, g1, Role::MaskAlpha);
+  add(filled(circle_contour(13.1, 13.4, 9.6), solid(0, 0, 0)), g2);
+  // 2. a fill + stroke under a luminance mask (gradient + grey shape).
+  const int g3 = group("masked", 1, -1, Role::Content);
+  svg::Path both = filled(circle_contour(27.4, 20.9, 7.2), solid(0.2f, 0.8f, 0.3f));
+  both.stroke = solid(0.1f, 0.1f, 0.1f);
+  both.stroke_style.width = 1.4;
+  add(both, g3);
+  const int g4 = group("mask", 1, g3, Role::MaskLuminance);
+  add(filled(polygon_contour({{18.2, 12.1}, {37.3, 13.4}, {35.9, 30.2}, {19.1, 29.6}}),
+             gradient_paint(svg::Gradient::Type::Linear, svg::Spread::Pad)), g4);
+  add(filled(circle_contour(24.6, 25.3, 4.4), solid(0.6f, 0.7f, 0.5f, 0.8f)), g4);
+  // 3. a masked path inside an opacity group; the mask only covers part of the path.
+  const int g5 = group("outer", 0.7f, -1, Role::Content);
+  const int g6 = group("host", 1, g5, Role::Content);
+  add(filled(polygon_contour({{26.1, 3.2}, {38.4, 4.1}, {37.2, 14.6}, {27.3, 13.8}}), solid(0.7f, 0.3f, 0.8f)), g6);
+  const int g7 = group("half", 1, g6, Role::MaskAlpha);
+  add(filled(polygon_contour({{24.2, 2.1}, {33.3, 1.8}, {32.6, 16.2}, {23.7, 15.9}}), solid(0, 0, 0, 0.9f)), g7);
+  s.width = 40;
+  s.height = 36;
+  return s;
+}
+
 }  // namespace aniclipart::test

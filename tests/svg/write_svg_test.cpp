@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
 
 #include "aniclipart/core/error.h"
 #include "aniclipart/svg/normalize.h"
@@ -140,4 +141,29 @@ TEST(write_svg, fifty_openclipart_files_round_trip) {
     expect_round_trip(s, f);
   }
   EXPECT_GE(n, 45u);
+}
+
+TEST(write_svg, clip_paths_masks_and_viewport_clips_round_trip) {
+  // Every resvg suite case of clipPath, mask and nested viewports that reads without warnings.
+  namespace fs = std::filesystem;
+  int checked = 0;
+  for (const char* dir : {"masking/clipPath", "masking/mask", "structure/svg", "structure/symbol"}) {
+    const fs::path root = aniclipart::test::data_path(std::string("resvg/tests/") + dir);
+    for (const auto& e : fs::directory_iterator(root)) {
+      if (e.path().extension() != ".svg") continue;
+      Scene s;
+      try {
+        s = read_svg_file(e.path().string());
+      } catch (const Error&) {
+        continue;  // refused by design (zero size, …)
+      }
+      if (!s.warnings.empty()) continue;
+      bool masked = false;
+      for (const auto& g : s.opacity_groups) masked |= g.role != OpacityGroup::Role::Content;
+      if (!masked) continue;
+      expect_round_trip(s, e.path().string());
+      ++checked;
+    }
+  }
+  EXPECT_GT(checked, 60);
 }

@@ -126,6 +126,11 @@ struct OpacityGroup {
   float opacity = 1;
   int parent = -1;  ///< enclosing group, or -1
   Role role = Role::Content;
+  /// How many entries of its paths' Path::groups lie outside this group (-1: not recorded; the SVG
+  /// writer then matches the group to a Path::groups entry by id). Content groups made for an SVG
+  /// container are its entry (Path::groups[depth] is their id); mask groups and their hosts are
+  /// no container's entry and sit between entries depth − 1 and depth.
+  int depth = -1;
 };
 
 /// One painted element: an SVG shape (path, rect, circle, …) resolved to cubic contours.
