@@ -140,13 +140,7 @@ void SceneBuilder::render_mask_group(const pugi::xml_node& ref, const Affine& ct
   mf.vp_w = vp_w;
   mf.vp_h = vp_h;
   mf.ctm = ctm;
-  if (is_clip) {
-    if (const pugi::xml_attribute a = ref.attribute("transform")) {
-      Affine t;
-      if (parse_transform(a.value(), t)) mf.ctm = mf.ctm * t;
-      else warnings_.add("invalid transform attribute ignored");
-    }
-  }
+  if (is_clip) mf.ctm = mf.ctm * element_transform(ref_style, vp_w, vp_h);
   if (obb) mf.ctm = mf.ctm * bbox_units(bbox);
   // The reference element's own clip-path / mask apply to the whole mask group (nested hosts).
   Frame host = mf;
@@ -204,14 +198,7 @@ void SceneBuilder::render_clip_children(const pugi::xml_node& clip, const Frame&
     cf.vp_h = f.vp_h;
     cf.ctm = f.ctm;
     if (!cf.style.display || !cf.style.visible) continue;
-    auto apply_transform = [&](const pugi::xml_node& n, Frame& fr) {
-      if (const pugi::xml_attribute a = n.attribute("transform")) {
-        Affine t;
-        if (parse_transform(a.value(), t)) fr.ctm = fr.ctm * t;
-        else warnings_.add("invalid transform attribute ignored");
-      }
-    };
-    apply_transform(c, cf);
+    cf.ctm = cf.ctm * element_transform(cf.style, f.vp_w, f.vp_h);
     if (name == "use") {
       const std::string_view href = trim(c.attribute("href") ? c.attribute("href").value()
                                                              : c.attribute("xlink:href").value());
@@ -225,7 +212,7 @@ void SceneBuilder::render_clip_children(const pugi::xml_node& clip, const Frame&
       cf.style = compute_style(cf.style, shape, sheet_, warnings_);
       if (!cf.style.display || !cf.style.visible) continue;
       if (cf.style.clip_path.empty()) cf.style.clip_path = clip_of_use;
-      apply_transform(shape, cf);
+      cf.ctm = cf.ctm * element_transform(cf.style, f.vp_w, f.vp_h);
     } else if (name == "text") {
       warnings_.add("<text> inside <clipPath> not rendered");
       continue;

@@ -224,11 +224,7 @@ Scene SceneBuilder::build() {
     // display:none on the root: nothing is rendered.
   } else {
     warn_unsupported_properties(root, root_style);
-    Affine t;
-    if (const pugi::xml_attribute a = root.attribute("transform")) {
-      if (parse_transform(a.value(), t)) frame.ctm = frame.ctm * t;
-      else warnings_.add("invalid transform attribute ignored");
-    }
+    frame.ctm = frame.ctm * element_transform(root_style, frame.vp_w, frame.vp_h);
     if (root_style.opacity < 1)
       opacity_stack_.push_back({root.attribute("id").value(), static_cast<float>(root_style.opacity), -1,
                                 OpacityGroup::Role::Content, 0});
@@ -299,11 +295,7 @@ void SceneBuilder::render_element(const pugi::xml_node& el, const Frame& parent,
   f.ctm = parent.ctm;
   f.vp_w = parent.vp_w;
   f.vp_h = parent.vp_h;
-  if (const pugi::xml_attribute a = el.attribute("transform")) {
-    Affine t;
-    if (parse_transform(a.value(), t)) f.ctm = f.ctm * t;
-    else warnings_.add("invalid transform attribute ignored");
-  }
+  f.ctm = f.ctm * element_transform(f.style, f.vp_w, f.vp_h);
   with_masks(el, f, [&] {
     if (shape) {
       if (!f.style.marker.empty()) warnings_.add("markers (marker-start/mid/end) not drawn");
@@ -381,6 +373,47 @@ void SceneBuilder::render_viewport(const pugi::xml_node& el, const pugi::xml_nod
   if (!frame.style.overflow_visible)
     clip_drawn_to_rect(first_path, first_group, frame.ctm * Affine::translate(x, y), 0, 0, w, h,
                        el.attribute("id").value());
+}
+
+// The element's transform (attribute or CSS property) about its transform-origin (CSS: keywords,
+// lengths, percentages of the viewport). An invalid list is ignored with a warning.
+Affine SceneBuilder::element_transform(const ComputedStyle& style, double vp_w, double vp_h) {
+  if (!style.transform) return Affine{};
+  Affine t;
+  if (!parse_transform(*style.transform, t)) {
+    warnings_.add("invalid transform attribute ignored");
+    return Affine{};
+  }
+  if (style.transform_origin.empty()) return t;
+  // One or two values: keywords (left/center/right, top/center/bottom), lengths, percentages.
+  std::vector<std::string> tok;
+  for (std::string_view v = trim(style.transform_origin); !v.empty() && tok.size() < 3;) {
+    const size_t sp = v.find_first_of(" \t\r\n");
+    tok.emplace_back(v.substr(0, sp));
+    v = sp == std::string_view::npos ? std::string_view() : trim(v.substr(sp));
+  }
+  auto vertical = [](const std::string& k) { return k == "top" || k == "bottom"; };
+  auto horizontal = [](const std::string& k) { return k == "left" || k == "right"; };
+  if (tok.size() == 1) tok.push_back(vertical(tok[0]) ? "center" : "center");
+  if (vertical(tok[0]) || horizontal(tok[1])) std::swap(tok[0], tok[1]);
+  if (vertical(tok[0]) && tok[1] == "center") std::swap(tok[0], tok[1]);
+  double origin[2] = {0, 0};
+  for (int axis = 0; axis < 2; ++axis) {
+    const std::string& k = tok[axis];
+    const double size = axis == 0 ? vp_w : vp_h;
+    if (k == "left" || k == "top") origin[axis] = 0;
+    else if (k == "center") origin[axis] = 0.5 * size;
+    else if (k == "right" || k == "bottom") origin[axis] = size;
+    else {
+      Length l;
+      if (parse_length(k, l) != LengthStatus::Ok) {
+        warnings_.add("invalid transform-origin ignored");
+        return t;
+      }
+      origin[axis] = length_to_px(l, style.font_size, size);
+    }
+  }
+  return Affine::translate(origin[0], origin[1]) * t * Affine::translate(-origin[0], -origin[1]);
 }
 
 // The <use> graph: a use leads to the uses inside its target's subtree (the target itself

@@ -50,6 +50,7 @@ class SceneBuilder {
   void render_children(const pugi::xml_node& el, const Frame& frame, int depth);
   void render_use(const pugi::xml_node& el, const Frame& frame, int depth);
   bool use_is_cyclic(const pugi::xml_node& use);
+  Affine element_transform(const ComputedStyle& style, double vp_w, double vp_h);
   void render_viewport(const pugi::xml_node& el, const pugi::xml_node* use, const Frame& frame, int depth);
   // Clip paths, masks and viewport clips (mask_emitter.cpp).
   void with_masks(const pugi::xml_node& el, const Frame& f, const std::function<void()>& content);

@@ -15,14 +15,15 @@ enum Prop {
   kFill, kFillOpacity, kFillRule, kStroke, kStrokeWidth, kStrokeOpacity, kStrokeLinecap, kStrokeLinejoin,
   kStrokeMiterlimit, kStrokeDasharray, kStrokeDashoffset, kOpacity, kColor, kDisplay, kVisibility,
   kStopColor, kStopOpacity, kFontSize, kFilter, kMask, kClipPath, kMarker, kMarkerStart, kMarkerMid,
-  kMarkerEnd, kPaintOrder, kClipRule, kMaskType, kOverflow, kPropCount
+  kMarkerEnd, kPaintOrder, kClipRule, kMaskType, kOverflow, kTransform, kTransformOrigin, kPropCount
 };
 
 const char* const kPropNames[kPropCount] = {
     "fill", "fill-opacity", "fill-rule", "stroke", "stroke-width", "stroke-opacity", "stroke-linecap",
     "stroke-linejoin", "stroke-miterlimit", "stroke-dasharray", "stroke-dashoffset", "opacity", "color",
     "display", "visibility", "stop-color", "stop-opacity", "font-size", "filter", "mask", "clip-path",
-    "marker", "marker-start", "marker-mid", "marker-end", "paint-order", "clip-rule", "mask-type", "overflow"};
+    "marker", "marker-start", "marker-mid", "marker-end", "paint-order", "clip-rule", "mask-type", "overflow", "transform",
+    "transform-origin"};
 
 int prop_index(std::string_view name) {
   for (int i = 0; i < kPropCount; ++i)
@@ -151,6 +152,8 @@ ComputedStyle compute_style(const ComputedStyle& parent, const pugi::xml_node& e
   s.clip_path.clear();
   s.mask_type_alpha = false;
   s.overflow_visible = false;
+  s.transform.reset();
+  s.transform_origin.clear();
 
   std::array<Winner, kPropCount> win{};
   // Tier 0: presentation attributes.
@@ -291,6 +294,8 @@ ComputedStyle compute_style(const ComputedStyle& parent, const pugi::xml_node& e
         else if (v == "luminance") s.mask_type_alpha = false;
         else ok = false;
         break;
+      case kTransform: s.transform = v; break;  // parsed by the element (an invalid list is ignored there)
+      case kTransformOrigin: s.transform_origin = v; break;
       case kOverflow:
         if (v == "visible" || v == "auto") s.overflow_visible = true;
         else if (v == "hidden" || v == "scroll" || v == "clip") s.overflow_visible = false;

@@ -5,6 +5,7 @@
 
 #include <pugixml.hpp>
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -53,6 +54,8 @@ struct ComputedStyle {
   std::string filter, mask, clip_path, marker;  ///< non-"none" values (url(#id) references)
   bool mask_type_alpha = false;                 ///< mask-type: alpha (default luminance)
   bool overflow_visible = false;                ///< overflow: visible or auto (viewports are not clipped)
+  std::optional<std::string> transform;         ///< the cascaded transform (attribute or CSS), unparsed
+  std::string transform_origin;                 ///< CSS transform-origin, unparsed ("" = 0 0)
   std::string paint_order;                      ///< non-"normal" paint-order
 };
 

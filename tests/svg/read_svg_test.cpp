@@ -418,3 +418,21 @@ TEST(read_svg_string, masks_are_luminance_or_alpha_groups_clipped_to_their_regio
   EXPECT_EQ(s.paths[2].contours[0].points[0], (Vec2{-1, -1}));  // -10% of the 10 × 10 box
   EXPECT_EQ(s.opacity_groups[s.opacity_groups[s.paths[4].opacity_group].parent].role, Role::MaskAlpha);
 }
+
+TEST(read_svg_string, css_transform_and_transform_origin) {
+  // The transform property from a style sheet or style attribute wins over the attribute; an
+  // origin turns it about that point (keywords, lengths, percentages of the viewport).
+  const std::string sheet = "<style>#a { transform: translate(5px, 0) }</style>";
+  Scene s = read(doc(sheet + "<rect id='a' width='1' height='1' transform='translate(1 0)'/>"));
+  EXPECT_EQ(s.paths[0].contours[0].points[0], (Vec2{5, 0}));
+  s = read(doc("<rect width='1' height='1' style='transform: scale(2)'/>"));
+  EXPECT_EQ(s.paths[0].contours[0].points[6], (Vec2{2, 0}));
+  for (const auto& [origin, expected] : std::vector<std::pair<std::string, Vec2>>{
+           {"10 20", {19, 38}}, {"center", {100 - 1 + 100, 100 - 2 + 100}}, {"right bottom", {200 - 1 + 200, 200 - 2 + 200}},
+           {"bottom", {100 - 1 + 100, 200 - 2 + 200}}, {"50%", {100 - 1 + 100, 100 - 2 + 100}}}) {
+    // The rect's corner (1, 2) under scale(-1) about the origin o: 2·o − p.
+    s = read(doc("<rect x='1' y='2' width='1' height='1' transform='scale(-1)' transform-origin='" + origin + "'/>",
+                 "width='200' height='200'"));
+    EXPECT_EQ(s.paths[0].contours[0].points[0], expected) << origin;
+  }
+}
