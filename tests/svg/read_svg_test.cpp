@@ -426,7 +426,7 @@ TEST(read_svg_string, css_transform_and_transform_origin) {
   Scene s = read(doc(sheet + "<rect id='a' width='1' height='1' transform='translate(1 0)'/>"));
   EXPECT_EQ(s.paths[0].contours[0].points[0], (Vec2{5, 0}));
   s = read(doc("<rect width='1' height='1' style='transform: scale(2)'/>"));
-  EXPECT_EQ(s.paths[0].contours[0].points[6], (Vec2{2, 0}));
+  EXPECT_EQ(s.paths[0].contours[0].points[3], (Vec2{2, 0}));
   for (const auto& [origin, expected] : std::vector<std::pair<std::string, Vec2>>{
            {"10 20", {19, 38}}, {"center", {100 - 1 + 100, 100 - 2 + 100}}, {"right bottom", {200 - 1 + 200, 200 - 2 + 200}},
            {"bottom", {100 - 1 + 100, 200 - 2 + 200}}, {"50%", {100 - 1 + 100, 100 - 2 + 100}}}) {
