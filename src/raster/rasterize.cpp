@@ -30,6 +30,13 @@ RasterLayout make_layout(const svg::Scene& scene, const RenderOptions& o) {
   L.tolerance = o.tolerance;
   L.background = o.background;
   for (const auto& g : scene.opacity_groups) L.groups.push_back({g.opacity, g.parent, g.role, false});
+  const int ng = static_cast<int>(L.groups.size());
+  for (int i = 0; i < ng; ++i) {  // parent links in range and acyclic
+    int steps = 0;
+    for (int g = i; g >= 0; g = L.groups[g].parent) {
+      ANICLIPART_CHECK(g < ng && ++steps <= ng, "opacity group ", i, " has an invalid or cyclic parent chain");
+    }
+  }
   for (const auto& g : scene.opacity_groups)
     if (g.role != svg::OpacityGroup::Role::Content) {
       ANICLIPART_CHECK(g.parent >= 0 && !L.groups[g.parent].has_mask,

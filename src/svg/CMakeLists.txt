@@ -17,6 +17,7 @@ aniclipart_add_module(svg
     scene_builder.cpp
     shape_emitter.cpp
     mask_emitter.cpp
+    pattern_emitter.cpp
     read_svg.cpp
     normalize.cpp
     write_svg.cpp

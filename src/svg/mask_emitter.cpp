@@ -5,6 +5,7 @@
 // clipPath's shapes (opaque black fills, clip-rule as fill rule) or the mask's content. Both move
 // with the mesh like any other path. An empty clip or mask hides the element: its paths are
 // removed again.
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 
@@ -275,17 +276,18 @@ void SceneBuilder::clip_drawn_to_rect(size_t first_path, size_t first_group, con
     if (g.index >= 0) parent = g.index;
   // The host goes where it would have been made had it been opened first (index first_group), so
   // that the groups keep the order in which reading write_svg's output creates them.
-  const int host = static_cast<int>(first_group);
+  // (After the enclosing group when that one was itself made by the drawing just done.)
+  const int host = std::max(static_cast<int>(first_group), parent + 1);
   const int depth = static_cast<int>(groups_.size());
   auto shift = [&](int& g) {
     if (g >= host) ++g;
   };
-  for (size_t g = first_group; g < scene_.opacity_groups.size(); ++g) shift(scene_.opacity_groups[g].parent);
+  for (size_t g = static_cast<size_t>(host); g < scene_.opacity_groups.size(); ++g) shift(scene_.opacity_groups[g].parent);
   for (size_t i = first_path; i < scene_.paths.size(); ++i) shift(scene_.paths[i].opacity_group);
   for (PendingGroup& g : opacity_stack_) shift(g.index);
   scene_.opacity_groups.insert(scene_.opacity_groups.begin() + host,
                                OpacityGroup{"", 1, parent, OpacityGroup::Role::Content, depth});
-  for (size_t g = first_group + 1; g < scene_.opacity_groups.size(); ++g)
+  for (size_t g = static_cast<size_t>(host) + 1; g < scene_.opacity_groups.size(); ++g)
     if (scene_.opacity_groups[g].parent == parent) scene_.opacity_groups[g].parent = host;
   for (size_t i = first_path; i < scene_.paths.size(); ++i)
     if (scene_.paths[i].opacity_group == parent) scene_.paths[i].opacity_group = host;

@@ -1,6 +1,7 @@
 #include "svg/scene_builder.h"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstring>
 
@@ -381,8 +382,16 @@ Affine SceneBuilder::element_transform(const ComputedStyle& style, double vp_w, 
   if (!style.transform) return Affine{};
   Affine t;
   if (!parse_transform(*style.transform, t)) {
-    warnings_.add("invalid transform attribute ignored");
-    return Affine{};
+    // CSS transforms write units (translate(5px), rotate(30deg)): read them without the units.
+    std::string css = *style.transform;
+    for (const char* unit : {"px", "deg"})
+      for (size_t k = css.find(unit); k != std::string::npos; k = css.find(unit, k))
+        if (k > 0 && (std::isdigit(static_cast<unsigned char>(css[k - 1])) || css[k - 1] == '.')) css.erase(k, 2);
+        else k += 2;
+    if (!parse_transform(css, t)) {
+      warnings_.add("invalid transform attribute ignored");
+      return Affine{};
+    }
   }
   if (style.transform_origin.empty()) return t;
   // One or two values: keywords (left/center/right, top/center/bottom), lengths, percentages.

@@ -64,6 +64,15 @@ class SceneBuilder {
                     const std::function<void()>& content);
   void clip_drawn_to_rect(size_t first_path, size_t first_group, const Affine& ctm, double x, double y, double w,
                           double h, const std::string& id);
+  // Pattern paint servers (pattern_emitter.cpp).
+  pugi::xml_node pattern_of(const PaintSpec& spec) const;
+  void emit_with_patterns(const pugi::xml_node& el, const std::string& name, const std::vector<Contour>& contours,
+                          const Frame& f);
+  /// False when the pattern is an invalid paint (objectBoundingBox on an element without area): the
+  /// caller then uses the paint's fallback.
+  bool render_pattern_host(const pugi::xml_node& pattern, double paint_opacity, const pugi::xml_node& el,
+                           const std::string& name, const std::vector<Contour>& contours, const Frame& f,
+                           const Frame& mask_frame, double grow);
   Path rect_path(const Affine& ctm, double x, double y, double w, double h, const std::string& id) const;
   void render_shape(const pugi::xml_node& el, const std::string& name, const Frame& frame);
   void emit(const pugi::xml_node& el, const std::string& name, std::vector<Contour> contours,
@@ -90,7 +99,8 @@ class SceneBuilder {
   std::vector<PendingGroup> opacity_stack_;
   std::vector<pugi::xml_node> use_stack_;
   std::unordered_map<const void*, int> use_cycle_state_;
-  std::vector<pugi::xml_node> mask_stack_;  ///< clipPath / mask elements being drawn (cycle guard)
+  std::vector<pugi::xml_node> mask_stack_;
+  std::vector<pugi::xml_node> pattern_stack_;  ///< patterns being expanded (cycle guard)  ///< clipPath / mask elements being drawn (cycle guard)
   bool emitting_clip_ = false;              ///< emit(): a clipPath child (opaque black, clip-rule)
   size_t visited_ = 0;
   size_t points_ = 0;

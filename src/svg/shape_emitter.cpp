@@ -139,6 +139,16 @@ Paint SceneBuilder::resolve_paint(const PaintSpec& spec, double opacity, const s
 
 void SceneBuilder::emit(const pugi::xml_node& el, const std::string& name, std::vector<Contour> contours,
                         const Frame& f) {
+  if (!emitting_clip_ && (pattern_of(f.style.fill) || pattern_of(f.style.stroke))) {
+    if (f.style.visible) {
+      emit_with_patterns(el, name, contours, f);
+      return;
+    }
+    Frame hidden = f;  // hidden: the geometry is kept, nothing is painted
+    hidden.style.fill.kind = hidden.style.stroke.kind = PaintSpec::Kind::None;
+    emit(el, name, std::move(contours), hidden);
+    return;
+  }
   Path path;
   path.id = el.attribute("id").value();
   path.element = name;

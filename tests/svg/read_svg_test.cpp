@@ -181,7 +181,6 @@ TEST(read_svg_string, one_warning_per_unsupported_kind_with_counts) {
       "filter effects (filter) not applied (1 occurrence)",
       "clip-path references a missing or non-<clipPath> element (ignored) (1 occurrence)",
       "mask references a missing or non-<mask> element (ignored) (1 occurrence)",
-      "paint server <pattern> not supported (fallback colour or none used) (1 occurrence)",
       "markers (marker-start/mid/end) not drawn (1 occurrence)",
       "unknown element <blink> ignored (1 occurrence)",
       "SMIL animation elements (<animate>) ignored: the static document is used (1 occurrence)"};
@@ -435,4 +434,32 @@ TEST(read_svg_string, css_transform_and_transform_origin) {
                  "width='200' height='200'"));
     EXPECT_EQ(s.paths[0].contours[0].points[0], expected) << origin;
   }
+}
+
+TEST(read_svg_string, patterns_become_tiles_masked_by_the_element) {
+  using Role = OpacityGroup::Role;
+  // A 10 × 10 tile holding a 5 × 5 square, on a 20 × 10 rect with fill-opacity 0.5 and a stroke:
+  // two tiles, then the rect as the alpha mask, then the rect's stroke alone.
+  const Scene s = read(doc("<pattern id='p' patternUnits='userSpaceOnUse' width='10' height='10'>"
+                           "<rect width='5' height='5' fill='green'/></pattern>"
+                           "<rect id='r' width='20' height='10' fill='url(#p)' fill-opacity='0.5' stroke='red'/>"));
+  ASSERT_EQ(s.paths.size(), 4u);
+  const int host = s.paths[0].opacity_group;
+  ASSERT_GE(host, 0);
+  EXPECT_EQ(s.opacity_groups[host].opacity, 0.5f);
+  EXPECT_EQ(s.paths[1].opacity_group, host);
+  EXPECT_EQ(s.paths[1].contours[0].points[0], (Vec2{10, 0}));  // the second tile
+  EXPECT_EQ(s.opacity_groups[s.paths[2].opacity_group].role, Role::MaskAlpha);
+  EXPECT_EQ(s.paths[2].id, "r");
+  EXPECT_EQ(s.paths[2].fill.color, (Rgba{0, 0, 0, 1}));
+  EXPECT_EQ(s.paths[3].id, "r");
+  EXPECT_EQ(s.paths[3].opacity_group, -1);
+  EXPECT_FALSE(s.paths[3].fill.visible());
+  EXPECT_TRUE(s.paths[3].stroke.visible());
+  EXPECT_TRUE(s.warnings.empty());
+  // objectBoundingBox units on a flat element: the fallback paint.
+  const Scene f = read(doc("<pattern id='p' width='0.5' height='0.5'><rect width='5' height='5'/></pattern>"
+                           "<line x2='10' stroke='url(#p) blue'/>"));
+  ASSERT_EQ(f.paths.size(), 2u);  // the (empty) fill part, then the stroke
+  EXPECT_EQ(f.paths[1].stroke.color, (Rgba{0, 0, 1, 1}));
 }
