@@ -18,6 +18,7 @@ aniclipart_add_module(svg
     shape_emitter.cpp
     mask_emitter.cpp
     pattern_emitter.cpp
+    marker_emitter.cpp
     read_svg.cpp
     normalize.cpp
     write_svg.cpp

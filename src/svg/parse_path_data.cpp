@@ -33,6 +33,7 @@ class Builder {
   void move_to(Vec2 p) {
     flush();
     points_.assign(1, p);
+    ends_.clear();
     cur_ = start_ = p;
   }
   void close() {
@@ -41,7 +42,9 @@ class Builder {
     c.points = std::move(points_);
     c.closed = true;
     out_.contours.push_back(std::move(c));
+    out_.vertex_ends.push_back(std::move(ends_));
     points_.clear();
+    ends_.clear();
     cur_ = start_;
   }
   void cubic(Vec2 c1, Vec2 c2, Vec2 p) {
@@ -49,6 +52,7 @@ class Builder {
     points_.push_back(c1);
     points_.push_back(c2);
     points_.push_back(p);
+    ends_.push_back(1);
     cur_ = p;
   }
   void line(Vec2 p) {
@@ -58,7 +62,10 @@ class Builder {
   void arc(double rx, double ry, double rot, bool large, bool sweep, Vec2 p) {
     arcs_.clear();
     arc_to_cubics(cur_, rx, ry, rot, large, sweep, p, arcs_);
-    for (const Cubic& q : arcs_) cubic(q[1], q[2], q[3]);
+    for (const Cubic& q : arcs_) {
+      cubic(q[1], q[2], q[3]);
+      ends_.back() = &q == &arcs_.back();
+    }
     cur_ = p;
   }
   void flush() {
@@ -66,18 +73,24 @@ class Builder {
       Contour c;
       c.points = std::move(points_);
       out_.contours.push_back(std::move(c));
+      out_.vertex_ends.push_back(std::move(ends_));
     }
     points_.clear();
+    ends_.clear();
   }
   Vec2 cur() const { return cur_; }
 
  private:
   // After Z, a drawing command starts a new subpath at the closed subpath's start.
   void begin() {
-    if (points_.empty()) points_.push_back(cur_);
+    if (points_.empty()) {
+      points_.push_back(cur_);
+      ends_.clear();
+    }
   }
   PathData& out_;
   std::vector<Vec2> points_;
+  std::vector<char> ends_;
   std::vector<Cubic> arcs_;
   Vec2 cur_, start_;
 };

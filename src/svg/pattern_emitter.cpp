@@ -44,58 +44,67 @@ pugi::xml_node SceneBuilder::pattern_of(const PaintSpec& spec) const {
   return it->second;
 }
 
-// Emits the element with a pattern fill and/or stroke: fill part, then stroke part, each either a
-// pattern host or the element drawn with that paint alone; element opacity as a group around both.
-void SceneBuilder::emit_with_patterns(const pugi::xml_node& el, const std::string& name,
-                                      const std::vector<Contour>& contours, const Frame& f) {
+// Emits the element part by part in its paint-order (fill, stroke, markers by default): a part
+// painted with a pattern becomes a pattern host; fill and stroke painted in that order without
+// patterns stay one path. With several parts and element opacity below 1, the parts share one
+// opacity group.
+void SceneBuilder::emit_parts(const pugi::xml_node& el, const std::string& name, const std::vector<Contour>& contours,
+                              const Frame& f) {
   const pugi::xml_node fill_pattern = pattern_of(f.style.fill), stroke_pattern = pattern_of(f.style.stroke);
-  const bool pushed = f.style.opacity < 1;
+  const bool markers = has_markers(name, f.style);
+  const auto& order = f.style.paint_order;
+  int fill_at = 0, stroke_at = 0;
+  for (int k = 0; k < 3; ++k) {
+    if (order[k] == PaintPart::Fill) fill_at = k;
+    if (order[k] == PaintPart::Stroke) stroke_at = k;
+  }
+  const bool together = !fill_pattern && !stroke_pattern && stroke_at == fill_at + 1;
+  const bool pushed = f.style.opacity < 1 && (markers || !together);
   if (pushed)
     opacity_stack_.push_back({el.attribute("id").value(), static_cast<float>(f.style.opacity), -1,
                               OpacityGroup::Role::Content, static_cast<int>(groups_.size())});
   Frame part = f;
-  part.style.opacity = 1;
+  if (pushed) part.style.opacity = 1;
   PaintSpec none;
   none.kind = PaintSpec::Kind::None;
   PaintSpec black;
   black.kind = PaintSpec::Kind::Color;
   black.color = Rgba{0, 0, 0, 1};
-  // Fill.
-  {
-    Frame fp = part;
-    fp.style.stroke = none;
-    if (fill_pattern) {
-      Frame mask = fp;
+  for (int k = 0; k < 3; ++k) {
+    if (order[k] == PaintPart::Markers) {
+      if (markers) render_markers(contours, part);
+      continue;
+    }
+    const bool is_fill = order[k] == PaintPart::Fill;
+    if (together) {
+      if (is_fill) emit_plain(el, name, contours, part);
+      continue;
+    }
+    Frame p = part;
+    (is_fill ? p.style.stroke : p.style.fill) = none;
+    const pugi::xml_node pattern = is_fill ? fill_pattern : stroke_pattern;
+    if (!pattern) {
+      emit_plain(el, name, contours, p);
+      continue;
+    }
+    Frame mask = p;
+    const PaintSpec& spec = is_fill ? f.style.fill : f.style.stroke;
+    if (is_fill) {
       mask.style.fill = black;
       mask.style.fill_opacity = 1;
-      if (!render_pattern_host(fill_pattern, f.style.fill_opacity, el, name, contours, f, mask, 0) &&
-          f.style.fill.has_fallback) {
-        fp.style.fill.kind = f.style.fill.fallback;
-        fp.style.fill.color = f.style.fill.fallback_color;
-        emit(el, name, contours, fp);
-      }
     } else {
-      emit(el, name, contours, fp);
-    }
-  }
-  // Stroke.
-  {
-    Frame sp = part;
-    sp.style.fill = none;
-    if (stroke_pattern) {
-      Frame mask = sp;
       mask.style.stroke = black;
       mask.style.stroke_opacity = 1;
-      const double diag = std::sqrt((f.vp_w * f.vp_w + f.vp_h * f.vp_h) / 2);
-      const double half = 0.5 * length_to_px(f.style.stroke_width, f.style.font_size, diag);
-      if (!render_pattern_host(stroke_pattern, f.style.stroke_opacity, el, name, contours, f, mask, half) &&
-          f.style.stroke.has_fallback) {
-        sp.style.stroke.kind = f.style.stroke.fallback;
-        sp.style.stroke.color = f.style.stroke.fallback_color;
-        emit(el, name, contours, sp);
-      }
-    } else {
-      emit(el, name, contours, sp);
+    }
+    const double diag = std::sqrt((f.vp_w * f.vp_w + f.vp_h * f.vp_h) / 2);
+    const double grow = is_fill ? 0 : 0.5 * length_to_px(f.style.stroke_width, f.style.font_size, diag);
+    if (!render_pattern_host(pattern, is_fill ? f.style.fill_opacity : f.style.stroke_opacity, el, name, contours, f,
+                             mask, grow) &&
+        spec.has_fallback) {
+      PaintSpec& target = is_fill ? p.style.fill : p.style.stroke;
+      target.kind = spec.fallback;
+      target.color = spec.fallback_color;
+      emit_plain(el, name, contours, p);
     }
   }
   if (pushed) opacity_stack_.pop_back();
@@ -203,7 +212,7 @@ bool SceneBuilder::render_pattern_host(const pugi::xml_node& pattern, double pai
   if (scene_.paths.size() > first_path) {
     opacity_stack_.push_back({pattern.attribute("id").value(), 1, -1, OpacityGroup::Role::MaskAlpha, depth});
     const size_t mask_first = scene_.paths.size();
-    emit(el, name, contours, mask_frame);
+    emit_plain(el, name, contours, mask_frame);
     opacity_stack_.pop_back();
     if (scene_.paths.size() == mask_first) erase_from(first_path, first_group);
   }

@@ -133,7 +133,6 @@ double SceneBuilder::length_attr(const pugi::xml_node& el, const char* name, dou
 
 void SceneBuilder::warn_unsupported_properties(const pugi::xml_node& el, const ComputedStyle& s) {
   if (!s.filter.empty()) warnings_.add("filter effects (filter) not applied");
-  if (!s.paint_order.empty()) warnings_.add("paint-order other than normal not applied");
 }
 
 void SceneBuilder::push_group(const pugi::xml_node& el, const ComputedStyle& s) {
@@ -296,10 +295,12 @@ void SceneBuilder::render_element(const pugi::xml_node& el, const Frame& parent,
   f.ctm = parent.ctm;
   f.vp_w = parent.vp_w;
   f.vp_h = parent.vp_h;
+  f.has_context = parent.has_context;
+  f.context_fill = parent.context_fill;
+  f.context_stroke = parent.context_stroke;
   f.ctm = f.ctm * element_transform(f.style, f.vp_w, f.vp_h);
   with_masks(el, f, [&] {
     if (shape) {
-      if (!f.style.marker.empty()) warnings_.add("markers (marker-start/mid/end) not drawn");
       render_shape(el, name, f);
       return;
     }
@@ -481,6 +482,16 @@ void SceneBuilder::render_use(const pugi::xml_node& el, const Frame& frame, int 
   const double x = length_attr(el, "x", 0, frame.vp_w, fs);
   const double y = length_attr(el, "y", 0, frame.vp_h, fs);
   f.ctm = f.ctm * Affine::translate(x, y);
+  // SVG 2 context paints inside the used content are the use's own fill and stroke (resolved
+  // through an enclosing context when they are context paints themselves).
+  auto context_of = [&](const PaintSpec& p) -> PaintSpec {
+    if (p.kind == PaintSpec::Kind::ContextFill) return frame.has_context ? frame.context_fill : PaintSpec{};
+    if (p.kind == PaintSpec::Kind::ContextStroke) return frame.has_context ? frame.context_stroke : PaintSpec{};
+    return p;
+  };
+  f.context_fill = context_of(frame.style.fill);
+  f.context_stroke = context_of(frame.style.stroke);
+  f.has_context = true;
   use_stack_.push_back(el);
   push_group(el, frame.style);
   const std::string tname = local_name(target);

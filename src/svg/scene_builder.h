@@ -36,6 +36,9 @@ class SceneBuilder {
     Affine ctm;
     ComputedStyle style;
     double vp_w = 0, vp_h = 0;  ///< viewport, user units, for percentages
+    /// SVG 2 context-fill / context-stroke: the paints of the element a marker is on, or of the <use>.
+    bool has_context = false;
+    PaintSpec context_fill, context_stroke;
   };
   struct PendingGroup {
     std::string id;
@@ -66,8 +69,11 @@ class SceneBuilder {
                           double h, const std::string& id);
   // Pattern paint servers (pattern_emitter.cpp).
   pugi::xml_node pattern_of(const PaintSpec& spec) const;
-  void emit_with_patterns(const pugi::xml_node& el, const std::string& name, const std::vector<Contour>& contours,
-                          const Frame& f);
+  void emit_parts(const pugi::xml_node& el, const std::string& name, const std::vector<Contour>& contours,
+                  const Frame& f);
+  // Markers (marker_emitter.cpp).
+  bool has_markers(const std::string& name, const ComputedStyle& style) const;
+  void render_markers(const std::vector<Contour>& contours, const Frame& f);
   /// False when the pattern is an invalid paint (objectBoundingBox on an element without area): the
   /// caller then uses the paint's fallback.
   bool render_pattern_host(const pugi::xml_node& pattern, double paint_opacity, const pugi::xml_node& el,
@@ -75,8 +81,12 @@ class SceneBuilder {
                            const Frame& mask_frame, double grow);
   Path rect_path(const Affine& ctm, double x, double y, double w, double h, const std::string& id) const;
   void render_shape(const pugi::xml_node& el, const std::string& name, const Frame& frame);
+  /// Emits a shape: split into parts (paint-order, patterns, markers) when needed, else emit_plain.
   void emit(const pugi::xml_node& el, const std::string& name, std::vector<Contour> contours,
             const Frame& frame);
+  /// Emits one Path with the frame's fill and stroke.
+  void emit_plain(const pugi::xml_node& el, const std::string& name, std::vector<Contour> contours,
+                  const Frame& frame);
   Paint resolve_paint(const PaintSpec& spec, double opacity, const std::vector<Contour>& user_contours,
                       const Frame& frame);
   void warn_unsupported_properties(const pugi::xml_node& el, const ComputedStyle& s);
@@ -100,7 +110,9 @@ class SceneBuilder {
   std::vector<pugi::xml_node> use_stack_;
   std::unordered_map<const void*, int> use_cycle_state_;
   std::vector<pugi::xml_node> mask_stack_;
-  std::vector<pugi::xml_node> pattern_stack_;  ///< patterns being expanded (cycle guard)  ///< clipPath / mask elements being drawn (cycle guard)
+  std::vector<pugi::xml_node> pattern_stack_;
+  std::vector<pugi::xml_node> marker_stack_;   ///< markers being drawn (cycle guard)
+  const std::vector<std::vector<char>>* vertex_ends_ = nullptr;  ///< the path being emitted (markers)  ///< patterns being expanded (cycle guard)  ///< clipPath / mask elements being drawn (cycle guard)
   bool emitting_clip_ = false;              ///< emit(): a clipPath child (opaque black, clip-rule)
   size_t visited_ = 0;
   size_t points_ = 0;

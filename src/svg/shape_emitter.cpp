@@ -15,10 +15,11 @@ void SceneBuilder::render_shape(const pugi::xml_node& el, const std::string& nam
   const double fs = f.style.font_size;
   const double diag = std::sqrt((f.vp_w * f.vp_w + f.vp_h * f.vp_h) / 2);
   std::vector<Contour> contours;
+  PathData pd;
   if (name == "path") {
     const pugi::xml_attribute d = el.attribute("d");
     if (!d) return;
-    PathData pd = parse_path_data(d.value());
+    pd = parse_path_data(d.value());
     if (pd.out_of_range)
       fail(el, str_cat("number out of range or not finite in path data at offset ", pd.error_offset));
     if (!pd.error.empty()) warnings_.add("malformed path data (" + pd.error + "): drawn up to the error");
@@ -58,7 +59,10 @@ void SceneBuilder::render_shape(const pugi::xml_node& el, const std::string& nam
     if (error) warnings_.add("malformed points list: drawn up to the error");
   }
   if (contours.empty()) return;
+  // Path data drops contours of a lone moveto, so vertex_ends pairs with contours one to one.
+  vertex_ends_ = name == "path" && pd.vertex_ends.size() == contours.size() ? &pd.vertex_ends : nullptr;
   emit(el, name, std::move(contours), f);
+  vertex_ends_ = nullptr;
 }
 
 namespace {
@@ -90,6 +94,14 @@ Box rsvg_bbox(const std::vector<Contour>& user, const Affine& ctm) {
 
 Paint SceneBuilder::resolve_paint(const PaintSpec& spec, double opacity, const std::vector<Contour>& user,
                                   const Frame& f) {
+  if (spec.kind == PaintSpec::Kind::ContextFill || spec.kind == PaintSpec::Kind::ContextStroke) {
+    // SVG 2 context paints: the fill / stroke of the element a marker is drawn on, or of the <use>.
+    if (!f.has_context) return Paint{Paint::Kind::None};
+    PaintSpec resolved = spec.kind == PaintSpec::Kind::ContextFill ? f.context_fill : f.context_stroke;
+    if (resolved.kind == PaintSpec::Kind::ContextFill || resolved.kind == PaintSpec::Kind::ContextStroke)
+      return Paint{Paint::Kind::None};
+    return resolve_paint(resolved, opacity, user, f);
+  }
   Paint p;
   p.opacity = static_cast<float>(opacity);
   auto simple = [&](PaintSpec::Kind k, const Rgba& c) {
@@ -139,16 +151,28 @@ Paint SceneBuilder::resolve_paint(const PaintSpec& spec, double opacity, const s
 
 void SceneBuilder::emit(const pugi::xml_node& el, const std::string& name, std::vector<Contour> contours,
                         const Frame& f) {
-  if (!emitting_clip_ && (pattern_of(f.style.fill) || pattern_of(f.style.stroke))) {
-    if (f.style.visible) {
-      emit_with_patterns(el, name, contours, f);
-      return;
-    }
-    Frame hidden = f;  // hidden: the geometry is kept, nothing is painted
-    hidden.style.fill.kind = hidden.style.stroke.kind = PaintSpec::Kind::None;
-    emit(el, name, std::move(contours), hidden);
+  if (emitting_clip_) {
+    emit_plain(el, name, std::move(contours), f);
     return;
   }
+  const bool patterns = pattern_of(f.style.fill) || pattern_of(f.style.stroke);
+  if (!f.style.visible) {
+    Frame hidden = f;  // hidden: the geometry is kept, nothing is painted (markers neither)
+    if (patterns) hidden.style.fill.kind = hidden.style.stroke.kind = PaintSpec::Kind::None;
+    emit_plain(el, name, std::move(contours), hidden);
+    return;
+  }
+  const auto& order = f.style.paint_order;
+  const bool normal_order = order[0] == PaintPart::Fill && order[1] == PaintPart::Stroke;
+  if (patterns || has_markers(name, f.style) || !normal_order) {
+    emit_parts(el, name, contours, f);
+    return;
+  }
+  emit_plain(el, name, std::move(contours), f);
+}
+
+void SceneBuilder::emit_plain(const pugi::xml_node& el, const std::string& name, std::vector<Contour> contours,
+                              const Frame& f) {
   Path path;
   path.id = el.attribute("id").value();
   path.element = name;

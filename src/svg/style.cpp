@@ -93,6 +93,10 @@ bool parse_simple_paint(std::string_view t, PaintSpec::Kind& kind, Rgba& color) 
     kind = PaintSpec::Kind::None;
     return true;
   }
+  if (t == "context-fill" || t == "context-stroke") {
+    kind = t == "context-fill" ? PaintSpec::Kind::ContextFill : PaintSpec::Kind::ContextStroke;
+    return true;
+  }
   if (iequals(t, "currentColor")) {
     kind = PaintSpec::Kind::CurrentColor;
     return true;
@@ -103,6 +107,37 @@ bool parse_simple_paint(std::string_view t, PaintSpec::Kind& kind, Rgba& color) 
   if (!col) return false;
   kind = PaintSpec::Kind::Color;
   color = *col;
+  return true;
+}
+
+// paint-order: normal, or up to three distinct keywords of fill, stroke, markers; the missing
+// ones follow in their normal order.
+bool parse_paint_order(const std::string& v, std::array<PaintPart, 3>& out) {
+  std::array<PaintPart, 3> order{};
+  int n = 0;
+  bool seen[3] = {false, false, false};
+  std::string_view t = trim(v);
+  if (t == "normal") {
+    out = {PaintPart::Fill, PaintPart::Stroke, PaintPart::Markers};
+    return true;
+  }
+  while (!t.empty()) {
+    const size_t sp = t.find_first_of(" \t\r\n");
+    const std::string_view tok = t.substr(0, sp);
+    t = sp == std::string_view::npos ? std::string_view() : trim(t.substr(sp));
+    PaintPart part;
+    if (tok == "fill") part = PaintPart::Fill;
+    else if (tok == "stroke") part = PaintPart::Stroke;
+    else if (tok == "markers") part = PaintPart::Markers;
+    else return false;
+    if (seen[static_cast<int>(part)] || n == 3) return false;
+    seen[static_cast<int>(part)] = true;
+    order[n++] = part;
+  }
+  if (n == 0) return false;
+  for (int k = 0; k < 3; ++k)
+    if (!seen[k]) order[n++] = static_cast<PaintPart>(k);
+  out = order;
   return true;
 }
 
@@ -301,10 +336,13 @@ ComputedStyle compute_style(const ComputedStyle& parent, const pugi::xml_node& e
         else if (v == "hidden" || v == "scroll" || v == "clip") s.overflow_visible = false;
         else ok = false;
         break;
-      case kMarker: case kMarkerStart: case kMarkerMid: case kMarkerEnd:
-        if (v != "none") s.marker = v;
+      case kMarker:  // the shorthand: all three; a CSS property only, not a presentation attribute
+        if (win[p].tier > 0) s.marker_start = s.marker_mid = s.marker_end = v == "none" ? "" : v;
         break;
-      case kPaintOrder: s.paint_order = (v == "normal" || v == "fill" || v == "fill stroke") ? "" : v; break;
+      case kMarkerStart: s.marker_start = v == "none" ? "" : v; break;
+      case kMarkerMid: s.marker_mid = v == "none" ? "" : v; break;
+      case kMarkerEnd: s.marker_end = v == "none" ? "" : v; break;
+      case kPaintOrder: ok = parse_paint_order(v, s.paint_order); break;
       default: break;
     }
     if (!ok) warnings.add(std::string("invalid value for property '") + kPropNames[p] + "' ignored");

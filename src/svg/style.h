@@ -5,6 +5,7 @@
 
 #include <pugixml.hpp>
 
+#include <array>
 #include <optional>
 #include <string>
 #include <vector>
@@ -16,9 +17,12 @@
 
 namespace aniclipart::svg::detail {
 
+/// The three parts of painting a shape, in paint-order.
+enum class PaintPart { Fill = 0, Stroke = 1, Markers = 2 };
+
 /// A fill or stroke value before resolution against paint servers.
 struct PaintSpec {
-  enum class Kind { None, Color, CurrentColor, Url };
+  enum class Kind { None, Color, CurrentColor, Url, ContextFill, ContextStroke };
   Kind kind = Kind::None;
   Rgba color;
   std::string url;                    ///< Kind::Url: the referenced id (without '#')
@@ -51,12 +55,13 @@ struct ComputedStyle {
   bool display = true;
   PaintSpec stop_color{PaintSpec::Kind::Color, Rgba{0, 0, 0, 1}, {}, PaintSpec::Kind::None, {}, false};
   double stop_opacity = 1;
-  std::string filter, mask, clip_path, marker;  ///< non-"none" values (url(#id) references)
+  std::string marker_start, marker_mid, marker_end;  ///< non-"none" marker references (inherited)
+  std::array<PaintPart, 3> paint_order{PaintPart::Fill, PaintPart::Stroke, PaintPart::Markers};  ///< inherited
   bool mask_type_alpha = false;                 ///< mask-type: alpha (default luminance)
   bool overflow_visible = false;                ///< overflow: visible or auto (viewports are not clipped)
   std::optional<std::string> transform;         ///< the cascaded transform (attribute or CSS), unparsed
   std::string transform_origin;                 ///< CSS transform-origin, unparsed ("" = 0 0)
-  std::string paint_order;                      ///< non-"normal" paint-order
+  std::string filter, mask, clip_path;           ///< non-"none" values (url(#id) references)
 };
 
 /// The style of `element` given its parent's computed style. Invalid values are ignored (the

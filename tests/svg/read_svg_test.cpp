@@ -181,7 +181,7 @@ TEST(read_svg_string, one_warning_per_unsupported_kind_with_counts) {
       "filter effects (filter) not applied (1 occurrence)",
       "clip-path references a missing or non-<clipPath> element (ignored) (1 occurrence)",
       "mask references a missing or non-<mask> element (ignored) (1 occurrence)",
-      "markers (marker-start/mid/end) not drawn (1 occurrence)",
+      "marker references a missing or non-<marker> element (ignored) (1 occurrence)",
       "unknown element <blink> ignored (1 occurrence)",
       "SMIL animation elements (<animate>) ignored: the static document is used (1 occurrence)"};
   EXPECT_EQ(s.warnings, expected);
@@ -462,4 +462,33 @@ TEST(read_svg_string, patterns_become_tiles_masked_by_the_element) {
                            "<line x2='10' stroke='url(#p) blue'/>"));
   ASSERT_EQ(f.paths.size(), 2u);  // the (empty) fill part, then the stroke
   EXPECT_EQ(f.paths[1].stroke.color, (Rgba{0, 0, 1, 1}));
+}
+
+TEST(read_svg_string, markers_become_paths_at_each_vertex) {
+  // A 2 × 2 square marker with refX/refY at its centre, on a polyline with three vertices:
+  // start (no turn: 0°), mid (the bisector of 0° and 90°: 45°), end (90°), scaled by the stroke
+  // width 2 (markerUnits strokeWidth); its fill is the line's stroke (context-stroke).
+  const Scene s = read(doc(
+      "<marker id='m' markerWidth='2' markerHeight='2' refX='1' refY='1' orient='auto' overflow='visible'>"
+      "<rect width='2' height='2' fill='context-stroke'/></marker>"
+      "<polyline points='10 10 30 10 30 30' fill='none' stroke='blue' stroke-width='2' marker-start='url(#m)' "
+      "marker-mid='url(#m)' marker-end='url(#m)'/>"));
+  ASSERT_EQ(s.paths.size(), 4u);
+  EXPECT_EQ(s.paths[1].fill.color, (Rgba{0, 0, 1, 1}));
+  const auto corner = [&](size_t i) { return s.paths[i].contours[0].points[0]; };  // the rect's (0, 0)
+  EXPECT_NEAR(corner(1).x, 8, 1e-9);  // start: (10,10) − 2·(1,1)
+  EXPECT_NEAR(corner(1).y, 8, 1e-9);
+  EXPECT_NEAR(corner(2).x, 30, 1e-9);  // mid at 45°: (30,10) + R(45°)·(−2,−2) = (30, 10 − 2√2)
+  EXPECT_NEAR(corner(2).y, 10 - 2 * std::sqrt(2.0), 1e-9);
+  EXPECT_NEAR(corner(3).x, 32, 1e-9);  // end at 90°: (30,30) + R(90°)·(−2,−2) = (32, 28)
+  EXPECT_NEAR(corner(3).y, 28, 1e-9);
+  // paint-order: markers first, then the stroke.
+  const Scene o = read(doc(
+      "<marker id='m' markerWidth='2' markerHeight='2'><rect width='2' height='2'/></marker>"
+      "<path d='M0 0 L10 0' stroke='red' marker-end='url(#m)' paint-order='markers stroke'/>"));
+  ASSERT_EQ(o.paths.size(), 3u);
+  EXPECT_EQ(o.paths[0].element, "rect");
+  EXPECT_TRUE(o.paths[1].stroke.visible());
+  EXPECT_FALSE(o.paths[1].fill.visible());
+  EXPECT_TRUE(o.paths[2].fill.visible());
 }

@@ -13,6 +13,9 @@ namespace aniclipart::svg {
 /// The outcome of parsing one `d` attribute.
 struct PathData {
   std::vector<Contour> contours;  ///< in the element's user units (no transform applied)
+  /// Per contour, per segment: 1 when the segment ends where a command ends (a vertex, where
+  /// markers go), 0 inside a command (an arc split into several cubics).
+  std::vector<std::vector<char>> vertex_ends;
   size_t command_count = 0;       ///< drawing commands parsed (implicit repeats counted)
   bool out_of_range = false;      ///< a number overflowed to infinity (the caller rejects the file)
   std::string error;              ///< empty, or what was wrong; contours hold what preceded it
