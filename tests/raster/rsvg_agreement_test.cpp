@@ -6,9 +6,11 @@
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
+#include <map>
 #include <string>
 #include <vector>
 
+#include "aniclipart/core/atomic_file.h"
 #include "aniclipart/core/error.h"
 #include "aniclipart/raster/render.h"
 #include "aniclipart/svg/document_size.h"
@@ -165,4 +167,55 @@ TEST(render_scene, agrees_with_diffvg_peer_renders_of_twemoji) {
               mads.back());
   EXPECT_LE(mads[mads.size() / 2], 1.0);
   EXPECT_LE(mads.back(), 4.0);
+}
+
+// Openclipart files that use clip paths, masks, patterns or markers (found by their element
+// names), each feature's files compared with librsvg. Files that also use features still
+// unsupported (text, images, filters) are counted apart; ≥ 90% of the others must agree.
+namespace {
+void feature_agreement() {
+  if (!test::have_rsvg_convert()) GTEST_SKIP() << "rsvg-convert (librsvg2-bin) is not installed";
+  const std::vector<std::string> all = sorted_svgs(test::openclipart_path(""));
+  if (all.size() < 1000) GTEST_SKIP() << "openclipart-svg is not installed (scripts/setup.sh installs it)";
+  const std::vector<std::pair<const char*, const char*>> features = {
+      {"clipPath", "<clipPath"}, {"mask", "<mask"}, {"pattern", "<pattern"}, {"marker", "<marker"}};
+  std::map<std::string, std::vector<std::string>> uses;
+  for (const auto& f : all) {
+    const std::string text = core::read_file(f);
+    for (const auto& [name, tag] : features)
+      if (text.find(tag) != std::string::npos || text.find(std::string("<svg:") + (tag + 1)) != std::string::npos)
+        uses[name].push_back(f);
+  }
+  const std::string tmp = test::temp_dir() + "/aniclipart_feature_ref_" + std::to_string(::getpid()) + ".png";
+  for (const auto& [name, tag] : features) {
+    const std::vector<std::string>& files = uses[name];
+    size_t compared = 0, within = 0, supported = 0, supported_within = 0;
+    std::vector<std::pair<double, std::string>> worst;
+    for (const auto& f : files) {
+      const Outcome r = compare_file(f, tmp);
+      if (r.mad < 0) continue;
+      ++compared;
+      within += r.mad <= 1.0;
+      if (r.supported) {
+        ++supported;
+        supported_within += r.mad <= 1.0;
+      }
+      worst.emplace_back(r.mad, f);
+    }
+    std::sort(worst.rbegin(), worst.rend());
+    std::printf("<%s>: %zu files use it, %zu compared: %zu within 1/255 (%.1f%%); without other unsupported "
+                "features %zu of %zu (%.1f%%)\n",
+                name, uses[name].size(), compared, within, 100.0 * within / std::max<size_t>(1, compared),
+                supported_within, supported, 100.0 * supported_within / std::max<size_t>(1, supported));
+    for (size_t i = 0; i < std::min<size_t>(5, worst.size()); ++i)
+      std::printf("  worst: %.3f  %s\n", worst[i].first, worst[i].second.c_str());
+    ASSERT_GT(compared, 0u) << name;
+    EXPECT_GE(static_cast<double>(supported_within) / std::max<size_t>(1, supported), 0.90) << name;
+  }
+}
+
+}  // namespace
+
+TEST(render_scene, agrees_with_librsvg_on_openclipart_files_with_clips_masks_patterns_markers) {
+  feature_agreement();  // every such file: about 600, 40 s
 }
