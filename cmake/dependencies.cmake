@@ -57,6 +57,8 @@ if(NOT ANICLIPART_TORCH_ONLY)
   find_package(nlohmann_json 3 REQUIRED)
   find_package(CLI11 CONFIG REQUIRED)
   find_package(PNG REQUIRED)
+  # <text> to outlines (module svg): fontconfig picks the font, HarfBuzz shapes, FreeType outlines.
+  pkg_check_modules(ANICLIPART_FONTS REQUIRED IMPORTED_TARGET freetype2 harfbuzz fontconfig)
   # Vector animation outputs (module vector_anim): libzip writes .lottie (dotLottie) archives;
   # rlottie renders our Lottie files in its tests.
   pkg_check_modules(ANICLIPART_LIBZIP REQUIRED IMPORTED_TARGET libzip)

@@ -9,6 +9,7 @@ packages=(
   build-essential cmake ninja-build ccache pkg-config git
   libtorch-dev libopenblas0-pthread
   libpugixml-dev nlohmann-json3-dev libcli11-dev libpng-dev zlib1g-dev
+  libfreetype-dev libharfbuzz-dev libfontconfig-dev fonts-dejavu-core fonts-noto-core
   libeigen3-dev libcgal-dev libgmp-dev libmpfr-dev libopencv-dev
   libgif-dev libwebp-dev libavcodec-dev libavformat-dev libavutil-dev libswscale-dev
   googletest libgtest-dev libgmock-dev libbenchmark-dev

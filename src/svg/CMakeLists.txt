@@ -19,9 +19,11 @@ aniclipart_add_module(svg
     mask_emitter.cpp
     pattern_emitter.cpp
     marker_emitter.cpp
+    fonts.cpp
+    text_emitter.cpp
     read_svg.cpp
     normalize.cpp
     write_svg.cpp
     scene_compare.cpp
   PUBLIC_DEPS aniclipart::core
-  PRIVATE_DEPS pugixml::pugixml)
+  PRIVATE_DEPS pugixml::pugixml PkgConfig::ANICLIPART_FONTS)

@@ -283,8 +283,19 @@ void SceneBuilder::render_element(const pugi::xml_node& el, const Frame& parent,
   Frame f;
   f.style = compute_style(parent.style, el, sheet_, warnings_);
   if (!f.style.display) return;
+  if (name == "text") {
+    warn_unsupported_properties(el, f.style);
+    f.ctm = parent.ctm * element_transform(f.style, parent.vp_w, parent.vp_h);
+    f.vp_w = parent.vp_w;
+    f.vp_h = parent.vp_h;
+    f.has_context = parent.has_context;
+    f.context_fill = parent.context_fill;
+    f.context_stroke = parent.context_stroke;
+    with_masks(el, f, [&] { render_text(el, f); });
+    return;
+  }
   if (!container && !shape) {
-    if (is_one_of(name, {"text", "image", "foreignObject", "video", "audio", "iframe", "canvas", "flowRoot",
+    if (is_one_of(name, {"image", "foreignObject", "video", "audio", "iframe", "canvas", "flowRoot",
                          "textArea", "mesh", "meshgradient", "hatch"}))
       warnings_.add("<" + name + "> elements not rendered");
     else

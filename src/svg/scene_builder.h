@@ -5,6 +5,7 @@
 #include <pugixml.hpp>
 
 #include <functional>
+#include <memory>
 #include <stdexcept>
 #include <string>
 #include <unordered_map>
@@ -14,6 +15,7 @@
 #include "aniclipart/svg/read_svg.h"
 #include "aniclipart/svg/scene.h"
 #include "svg/css_stylesheet.h"
+#include "svg/fonts.h"
 #include "svg/gradients.h"
 #include "svg/style.h"
 #include "svg/warnings.h"
@@ -71,6 +73,14 @@ class SceneBuilder {
   pugi::xml_node pattern_of(const PaintSpec& spec) const;
   void emit_parts(const pugi::xml_node& el, const std::string& name, const std::vector<Contour>& contours,
                   const Frame& f);
+  // Text (text_emitter.cpp).
+  struct TextLayout;
+  struct PositionRange {
+    pugi::xml_node el;
+    size_t first = 0, end = 0;  ///< its characters
+  };
+  void render_text(const pugi::xml_node& el, const Frame& f);
+  void collect_text(const pugi::xml_node& el, const Frame& f, bool preserve, TextLayout& t, int depth);
   // Markers (marker_emitter.cpp).
   bool has_markers(const std::string& name, const ComputedStyle& style) const;
   void render_markers(const std::vector<Contour>& contours, const Frame& f);
@@ -111,7 +121,9 @@ class SceneBuilder {
   std::unordered_map<const void*, int> use_cycle_state_;
   std::vector<pugi::xml_node> mask_stack_;
   std::vector<pugi::xml_node> pattern_stack_;
-  std::vector<pugi::xml_node> marker_stack_;   ///< markers being drawn (cycle guard)
+  std::vector<pugi::xml_node> marker_stack_;
+  std::vector<PositionRange> positions_;     ///< the <text> being laid out: elements with x/y/dx/dy
+  std::unique_ptr<FontLibrary> fonts_;       ///< opened on the first <text>   ///< markers being drawn (cycle guard)
   const std::vector<std::vector<char>>* vertex_ends_ = nullptr;  ///< the path being emitted (markers)  ///< patterns being expanded (cycle guard)  ///< clipPath / mask elements being drawn (cycle guard)
   bool emitting_clip_ = false;              ///< emit(): a clipPath child (opaque black, clip-rule)
   size_t visited_ = 0;

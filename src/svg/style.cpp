@@ -1,6 +1,7 @@
 #include "svg/style.h"
 
 #include <algorithm>
+#include <cstdlib>
 #include <array>
 #include <cstring>
 
@@ -15,7 +16,8 @@ enum Prop {
   kFill, kFillOpacity, kFillRule, kStroke, kStrokeWidth, kStrokeOpacity, kStrokeLinecap, kStrokeLinejoin,
   kStrokeMiterlimit, kStrokeDasharray, kStrokeDashoffset, kOpacity, kColor, kDisplay, kVisibility,
   kStopColor, kStopOpacity, kFontSize, kFilter, kMask, kClipPath, kMarker, kMarkerStart, kMarkerMid,
-  kMarkerEnd, kPaintOrder, kClipRule, kMaskType, kOverflow, kTransform, kTransformOrigin, kPropCount
+  kMarkerEnd, kPaintOrder, kClipRule, kMaskType, kOverflow, kTransform, kTransformOrigin, kFontFamily,
+  kFontWeight, kFontStyle, kTextAnchor, kLetterSpacing, kWordSpacing, kWritingMode, kPropCount
 };
 
 const char* const kPropNames[kPropCount] = {
@@ -23,7 +25,8 @@ const char* const kPropNames[kPropCount] = {
     "stroke-linejoin", "stroke-miterlimit", "stroke-dasharray", "stroke-dashoffset", "opacity", "color",
     "display", "visibility", "stop-color", "stop-opacity", "font-size", "filter", "mask", "clip-path",
     "marker", "marker-start", "marker-mid", "marker-end", "paint-order", "clip-rule", "mask-type", "overflow", "transform",
-    "transform-origin"};
+    "transform-origin", "font-family", "font-weight", "font-style", "text-anchor", "letter-spacing", "word-spacing",
+    "writing-mode"};
 
 int prop_index(std::string_view name) {
   for (int i = 0; i < kPropCount; ++i)
@@ -329,6 +332,38 @@ ComputedStyle compute_style(const ComputedStyle& parent, const pugi::xml_node& e
         else if (v == "luminance") s.mask_type_alpha = false;
         else ok = false;
         break;
+      case kFontFamily: s.font_family = v; break;
+      case kFontWeight:
+        if (v == "normal") s.font_weight = 400;
+        else if (v == "bold") s.font_weight = 700;
+        else if (v == "bolder") s.font_weight = parent.font_weight < 400 ? 400 : parent.font_weight < 600 ? 700 : 900;
+        else if (v == "lighter") s.font_weight = parent.font_weight < 600 ? 100 : parent.font_weight < 800 ? 400 : 700;
+        else {
+          char* end = nullptr;
+          const long w = std::strtol(v.c_str(), &end, 10);
+          ok = end && *end == 0 && w >= 1 && w <= 1000;
+          if (ok) s.font_weight = static_cast<int>(w);
+        }
+        break;
+      case kFontStyle:
+        if (v == "normal") s.font_italic = false;
+        else if (v == "italic" || v == "oblique") s.font_italic = true;
+        else ok = false;
+        break;
+      case kTextAnchor:
+        if (v == "start") s.text_anchor = 0;
+        else if (v == "middle") s.text_anchor = 1;
+        else if (v == "end") s.text_anchor = 2;
+        else ok = false;
+        break;
+      case kLetterSpacing:
+      case kWordSpacing: {
+        Length l{0, Length::Unit::None};
+        ok = v == "normal" || parse_length(v, l) == LengthStatus::Ok;
+        if (ok) (p == kLetterSpacing ? s.letter_spacing : s.word_spacing) = l;
+        break;
+      }
+      case kWritingMode: s.vertical_text = v.rfind("tb", 0) == 0 || v.rfind("vertical", 0) == 0; break;
       case kTransform: s.transform = v; break;  // parsed by the element (an invalid list is ignored there)
       case kTransformOrigin: s.transform_origin = v; break;
       case kOverflow:

@@ -50,6 +50,12 @@ struct ComputedStyle {
   bool visible = true;
   double font_size = 12;  ///< px
   FillRule clip_rule = FillRule::NonZero;
+  std::string font_family = "Times New Roman";  ///< CSS list (librsvg's initial value)
+  int font_weight = 400;                          ///< 100–900
+  bool font_italic = false;
+  int text_anchor = 0;                            ///< 0 start, 1 middle, 2 end
+  Length letter_spacing{0, Length::Unit::None}, word_spacing{0, Length::Unit::None};
+  bool vertical_text = false;                     ///< writing-mode tb / vertical-*: not supported
   // Not inherited.
   double opacity = 1;
   bool display = true;

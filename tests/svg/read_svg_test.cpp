@@ -175,7 +175,6 @@ TEST(read_svg_string, one_warning_per_unsupported_kind_with_counts) {
                            "<rect width='1' height='1' mask='url(#m)'/><pattern id='p'/><rect width='1' height='1' fill='url(#p)'/>"
                            "<path d='M0 0L1 1' marker-end='url(#m)'/><blink/><animate/>"));
   const std::vector<std::string> expected = {
-      "<text> elements not rendered (2 occurrences)",
       "<image> elements not rendered (1 occurrence)",
       "<foreignObject> elements not rendered (1 occurrence)",
       "filter effects (filter) not applied (1 occurrence)",
@@ -185,7 +184,7 @@ TEST(read_svg_string, one_warning_per_unsupported_kind_with_counts) {
       "unknown element <blink> ignored (1 occurrence)",
       "SMIL animation elements (<animate>) ignored: the static document is used (1 occurrence)"};
   EXPECT_EQ(s.warnings, expected);
-  EXPECT_EQ(s.paths.size(), 5u);  // the shapes are still drawn, without the effects
+  EXPECT_EQ(s.paths.size(), 7u);  // the shapes (and the two texts' outlines) are still drawn, without the effects
 }
 
 TEST(read_svg_string, malformed_path_data_is_drawn_up_to_the_error_with_a_warning) {
