@@ -64,13 +64,17 @@ std::vector<Vertex> path_vertices(const std::vector<Contour>& contours, const st
     const Vec2 first = c.points[0], last = c.points.back();
     const bool closing_segment = c.closed && last != first;
     const Vec2 first_out = n > 0 ? start_tangent(contour_segment(c, 0)) : Vec2{};
-    Vertex start{first};
+    Vertex start;
+    start.p = first;
     if (n > 0) start.has_out = true, start.out = first_out;
     out.push_back(start);
     for (size_t i = 0; i < n; ++i) {
       if (!is_vertex(i)) continue;
       const Cubic q = contour_segment(c, i);
-      Vertex v{q[3], true, false, end_tangent(q), {}};
+      Vertex v;
+      v.p = q[3];
+      v.has_in = true;
+      v.in = end_tangent(q);
       if (i + 1 < n) {
         v.has_out = true;
         v.out = start_tangent(contour_segment(c, i + 1));
@@ -85,7 +89,11 @@ std::vector<Vertex> path_vertices(const std::vector<Contour>& contours, const st
     }
     if (c.closed && n > 0) {
       // The end of the closing segment, back at the start.
-      Vertex v{first, true, true, closing_segment ? first - last : end_tangent(contour_segment(c, n - 1)), first_out};
+      Vertex v;
+      v.p = first;
+      v.has_in = v.has_out = true;
+      v.in = closing_segment ? first - last : end_tangent(contour_segment(c, n - 1));
+      v.out = first_out;
       if (closing_segment) out.push_back(v);
       else out.back() = v;  // the last drawn segment already ends at the start
     }

@@ -90,7 +90,10 @@ void SceneBuilder::collect_text(const pugi::xml_node& el, const Frame& f, bool p
         } else {
           t.last_space = false;
         }
-        t.chars.push_back({std::move(ch), span});
+        TextLayout::Char tc;
+        tc.utf8 = std::move(ch);
+        tc.span = span;
+        t.chars.push_back(std::move(tc));
       }
     } else if (c.type() == pugi::node_element) {
       const std::string name = text_local(c);

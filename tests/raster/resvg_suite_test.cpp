@@ -5,6 +5,8 @@
 //
 // tests/data/resvg-expected-failures.txt lists the cases known to fail, each with the reason; every
 // other case must pass, and a listed case that passes fails the test too (so the list stays exact).
+// ANICLIPART_RESVG_ALL=1 ignores the list and reports every failing case (to rewrite the list with
+// tests/tools/resvg_expected_failures.py).
 // With ANICLIPART_RESVG_REPORT=<file.md> the test also renders every case with rsvg-convert (librsvg)
 // and writes the per-category pass counts of both renderers to that file (docs/svg.md quotes them),
 // and every case's two differences to <file.md>.cases.tsv.
@@ -147,7 +149,7 @@ TEST_P(ResvgSuite, matches_reference_render) {
   }
   const auto& known = expected_failures();
   const auto it = known.find(c.key());
-  if (it == known.end()) {
+  if (it == known.end() || std::getenv("ANICLIPART_RESVG_ALL")) {  // ALL: report every failing case
     EXPECT_TRUE(pass) << c.key() << ": mean |Δ| = " << mad << "/255" << (error.empty() ? "" : " (" + error + ")");
   } else {
     EXPECT_FALSE(pass) << c.key() << " now passes (mean |Δ| = " << mad

@@ -491,3 +491,37 @@ TEST(read_svg_string, markers_become_paths_at_each_vertex) {
   EXPECT_FALSE(o.paths[1].fill.visible());
   EXPECT_TRUE(o.paths[2].fill.visible());
 }
+
+TEST(read_svg_string, text_becomes_glyph_outlines_per_span) {
+  // "Hi" then a tspan "!" in another colour: two paths (one per span) of closed glyph contours
+  // in the text's user space, starting at x = 10 on the baseline y = 40; text-anchor middle
+  // centres the chunk on x = 50.
+  const Scene s = read(doc("<text id='t' x='10' y='40' font-family='DejaVu Sans' font-size='20' fill='green'>"
+                           "Hi<tspan id='s' fill='red'>!</tspan></text>"));
+  ASSERT_EQ(s.paths.size(), 2u);
+  EXPECT_EQ(s.paths[0].id, "t");
+  EXPECT_EQ(s.paths[0].element, "text");
+  EXPECT_EQ(s.paths[1].id, "s");
+  EXPECT_EQ(s.paths[1].fill.color, (Rgba{1, 0, 0, 1}));
+  const Box hi = contours_bbox(s.paths[0].contours), bang = contours_bbox(s.paths[1].contours);
+  EXPECT_GE(hi.x0, 10);
+  EXPECT_LT(hi.x0, 13);
+  EXPECT_NEAR(hi.y1, 40, 0.5);  // capitals sit on the baseline
+  EXPECT_NEAR(hi.y0, 40 - 0.73 * 20, 1.0);  // DejaVu Sans cap height 0.73 em
+  EXPECT_GT(bang.x0, hi.x1);
+  for (const Contour& c : s.paths[0].contours) EXPECT_TRUE(c.closed);
+  const Scene m = read(doc("<text x='50' y='40' font-family='DejaVu Sans' font-size='20' text-anchor='middle'>Hi!</text>"));
+  ASSERT_EQ(m.paths.size(), 1u);
+  const Box b = contours_bbox(m.paths[0].contours);
+  EXPECT_NEAR((b.x0 + b.x1) / 2, 50, 1.5);
+  // Whitespace: leading, trailing and repeated spaces collapse; an empty text draws nothing.
+  const Scene w = read(doc("<text x='0' y='20' font-family='DejaVu Sans'>  a \n  b  </text><text> </text>"));
+  ASSERT_EQ(w.paths.size(), 1u);
+  const Box ab = contours_bbox(w.paths[0].contours);
+  EXPECT_LT(ab.x0, 1.5);  // no leading space
+  // Per-character x: each letter starts a chunk at its own x.
+  const Scene x = read(doc("<text x='0 30' y='20' font-family='DejaVu Sans' font-size='10'>ab</text>"));
+  EXPECT_GT(contours_bbox(x.paths[0].contours).x1, 30);
+  // Not supported: warned.
+  EXPECT_FALSE(read(doc("<text><textPath>a</textPath></text>")).warnings.empty());
+}
