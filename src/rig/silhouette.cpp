@@ -70,14 +70,43 @@ Mask render_silhouette(const svg::Scene& scene, const std::vector<int>& paths, c
   std::vector<int> chosen = paths;
   if (chosen.empty())
     for (size_t i = 0; i < scene.paths.size(); ++i) chosen.push_back(static_cast<int>(i));
-  double x0 = 0, y0 = 0, x1 = scene.width, y1 = scene.height;
+  // Clip paths and masks still apply (what they hide is not part of the shape): the groups are
+  // kept with opacity 1, the chosen paths' masks come along with their own paints, and the other
+  // chosen paths are painted opaque.
+  using Role = svg::OpacityGroup::Role;
+  const auto& groups = scene.opacity_groups;
+  for (const auto& g : groups) s.opacity_groups.push_back({g.id, 1, g.parent, g.role, g.depth});
+  auto mask_of = [&](int path) {  // a mask group enclosing the path, or −1
+    for (int g = scene.paths[path].opacity_group; g >= 0 && g < static_cast<int>(groups.size()); g = groups[g].parent)
+      if (groups[g].role != Role::Content) return g;
+    return -1;
+  };
+  std::vector<char> used(groups.size(), 0);  // groups enclosing a chosen painted path
   for (int i : chosen) {
     ANICLIPART_CHECK(i >= 0 && i < static_cast<int>(scene.paths.size()), "path index ", i, " out of range");
+    if (mask_of(i) >= 0) continue;
+    for (int g = scene.paths[i].opacity_group; g >= 0 && g < static_cast<int>(groups.size()); g = groups[g].parent)
+      used[g] = 1;
+  }
+  std::vector<char> take(scene.paths.size(), 0);
+  for (int i : chosen) take[i] = mask_of(i) < 0;
+  // A mask's path is needed when one of the masks enclosing it (innermost first: a mask's own
+  // mask hangs off a group inside the outer mask) masks a group that holds a chosen path.
+  for (size_t i = 0; i < scene.paths.size(); ++i)
+    for (int g = scene.paths[i].opacity_group; g >= 0 && g < static_cast<int>(groups.size()); g = groups[g].parent)
+      if (groups[g].role != Role::Content && groups[g].parent >= 0 && used[groups[g].parent]) {
+        take[i] = 2;
+        break;
+      }
+  double x0 = 0, y0 = 0, x1 = scene.width, y1 = scene.height;
+  for (size_t i = 0; i < scene.paths.size(); ++i) {
+    if (!take[i]) continue;
     svg::Path p = scene.paths[i];
-    p.fill = opaque(p.fill);
-    p.stroke = opaque(p.stroke);
-    p.opacity = 1;
-    p.opacity_group = -1;
+    if (take[i] == 1) {
+      p.fill = opaque(p.fill);
+      p.stroke = opaque(p.stroke);
+      p.opacity = 1;
+    }
     for (const auto& c : p.contours)
       for (const auto& q : c.points) {
         if (!std::isfinite(q.x) || !std::isfinite(q.y)) continue;

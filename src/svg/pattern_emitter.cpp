@@ -32,8 +32,10 @@ const char* href(const pugi::xml_node& n) {
   return "";
 }
 
-// A pattern tile count above which the pattern is not expanded (each tile copies the content).
+// Tile counts above which a pattern is not expanded (each tile copies the content): per element,
+// and for the whole document (nested patterns multiply; the budget bounds the expansion).
 constexpr double kMaxPatternTiles = 4096;
+constexpr double kMaxDocumentPatternTiles = 16384;
 
 }  // namespace
 
@@ -187,10 +189,16 @@ bool SceneBuilder::render_pattern_host(const pugi::xml_node& pattern, double pai
     pa.add(to_pattern.apply(c));
   const double i0 = std::floor((pa.x0 - x) / w), i1 = std::ceil((pa.x1 - x) / w);
   const double j0 = std::floor((pa.y0 - y) / h), j1 = std::ceil((pa.y1 - y) / h);
-  if ((i1 - i0) * (j1 - j0) > kMaxPatternTiles) {
+  const double tiles = (i1 - i0) * (j1 - j0);
+  if (tiles > kMaxPatternTiles) {
     warnings_.add(str_cat("pattern with more than ", kMaxPatternTiles, " tiles on one element not drawn"));
-    return true;
+    return false;  // the fallback paint, if any
   }
+  if (pattern_tiles_ + tiles > kMaxDocumentPatternTiles) {
+    warnings_.add(str_cat("pattern tiles beyond ", kMaxDocumentPatternTiles, " in the document not drawn"));
+    return false;
+  }
+  pattern_tiles_ += tiles;
   const bool clip_tiles = !lineage_style(pattern).overflow_visible;
   const size_t first_path = scene_.paths.size(), first_group = scene_.opacity_groups.size();
   const int depth = static_cast<int>(groups_.size());

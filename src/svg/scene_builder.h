@@ -84,8 +84,8 @@ class SceneBuilder {
   // Markers (marker_emitter.cpp).
   bool has_markers(const std::string& name, const ComputedStyle& style) const;
   void render_markers(const std::vector<Contour>& contours, const Frame& f);
-  /// False when the pattern is an invalid paint (objectBoundingBox on an element without area): the
-  /// caller then uses the paint's fallback.
+  /// False when the pattern is an invalid paint (objectBoundingBox on an element without area) or
+  /// beyond the tile budgets: the caller then uses the paint's fallback.
   bool render_pattern_host(const pugi::xml_node& pattern, double paint_opacity, const pugi::xml_node& el,
                            const std::string& name, const std::vector<Contour>& contours, const Frame& f,
                            const Frame& mask_frame, double grow);
@@ -121,6 +121,7 @@ class SceneBuilder {
   std::unordered_map<const void*, int> use_cycle_state_;
   std::vector<pugi::xml_node> mask_stack_;
   std::vector<pugi::xml_node> pattern_stack_;
+  double pattern_tiles_ = 0;  ///< pattern tiles expanded so far (the document budget)
   std::vector<pugi::xml_node> marker_stack_;
   std::vector<PositionRange> positions_;     ///< the <text> being laid out: elements with x/y/dx/dy
   std::unique_ptr<FontLibrary> fonts_;       ///< opened on the first <text>   ///< markers being drawn (cycle guard)

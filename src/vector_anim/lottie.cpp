@@ -292,6 +292,48 @@ struct LayerBuilder {
                 {"ao", 0}, {"w", w}, {"h", h}, {"ip", 0}, {"op", frames}, {"st", 0}, {"bm", 0}};
   }
 
+  // The layers (bottom first) of group g, whose paths are [i, j) at chain depth `depth`: one
+  // precomposition, or, when g has a mask group (its paths come last), the precomposition of the
+  // other paths with a track matte ("tt": alpha 1, luma 3) under the mask's precomposition ("td").
+  std::vector<json> group_layers(int g, size_t i, size_t j, size_t depth) {
+    const auto& groups = a.frames[0].opacity_groups;
+    const svg::OpacityGroup& og = groups[static_cast<size_t>(g)];
+    size_t k = i;  // first path of the mask group, if any
+    while (k < j && !(chains[k].size() > depth + 1 &&
+                      groups[static_cast<size_t>(chains[k][depth + 1])].role != svg::OpacityGroup::Role::Content))
+      ++k;
+    if (k == j) return {precomp(layers(i, j, depth + 1), og.id, og.opacity)};
+    const int m = chains[k][depth + 1];
+    const svg::OpacityGroup& mg = groups[static_cast<size_t>(m)];
+    json content = precomp(layers(i, k, depth + 1), og.id, og.opacity);
+    content["tt"] = mg.role == svg::OpacityGroup::Role::MaskAlpha ? 1 : 3;
+    std::vector<json> matte = group_layers_of_mask(m, k, j, depth + 1);
+    std::vector<json> out{std::move(content)};
+    for (json& l : matte) out.push_back(std::move(l));
+    return out;
+  }
+
+  // The mask group m's layers (paths [i, j) at depth `depth`): its own content (with its own
+  // mask, if any) as one precomposition marked as the matte of the layer below it.
+  std::vector<json> group_layers_of_mask(int m, size_t i, size_t j, size_t depth) {
+    std::vector<json> inner = group_layers(m, i, j, depth);
+    // A matte is one layer: when m has a mask of its own, precompose the pair first.
+    json matte;
+    if (inner.size() == 1) {
+      matte = std::move(inner[0]);
+    } else {
+      json top_first = json::array();
+      int ind = 1;
+      for (size_t q = inner.size(); q-- > 0;) {
+        inner[q]["ind"] = ind++;
+        top_first.push_back(std::move(inner[q]));
+      }
+      matte = precomp(std::move(top_first), "", 1);
+    }
+    matte["td"] = 1;
+    return {std::move(matte)};
+  }
+
   // Layers, top first, for paths [begin, end) that share their first `depth` opacity groups.
   json layers(size_t begin, size_t end, size_t depth) {
     std::vector<json> bottom_up;
@@ -314,8 +356,7 @@ struct LayerBuilder {
       const int g = chains[i][depth];
       size_t j = i;
       while (j < end && chains[j].size() > depth && chains[j][depth] == g) ++j;
-      const svg::OpacityGroup& og = a.frames[0].opacity_groups[static_cast<size_t>(g)];
-      bottom_up.push_back(precomp(layers(i, j, depth + 1), og.id, og.opacity));
+      for (json& l : group_layers(g, i, j, depth)) bottom_up.push_back(std::move(l));
       i = j;
     }
     json out = json::array();

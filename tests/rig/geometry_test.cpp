@@ -123,5 +123,25 @@ TEST(TraceOutlines, OrientationHolesAndHalfPixelMapping) {
   EXPECT_NEAR(-signed_area(polys[0].holes[0]), 20 * 20, 80 * 0.25 + 1);
 }
 
+TEST(RenderSilhouette, ClipPathsAndMasksStillApply) {
+  // A 100×60 square clipped to its left half: the silhouette is the half, and the clip shape
+  // itself is not part of it; choosing only the square still brings its clip along.
+  using Role = svg::OpacityGroup::Role;
+  svg::Scene s = test::scene_of(256, 256,
+                                {test::filled(test::polygon_contour({{50, 50}, {150, 50}, {150, 110}, {50, 110}}),
+                                              test::solid(0.2f, 0.4f, 0.6f, 0.5f)),
+                                 test::filled(test::polygon_contour({{20, 20}, {100, 20}, {100, 200}, {20, 200}}),
+                                              test::solid(0, 0, 0))});
+  s.opacity_groups = {{"host", 0.5f, -1, Role::Content}, {"clip", 1, 0, Role::MaskAlpha}};
+  s.paths[0].opacity_group = 0;
+  s.paths[1].opacity_group = 1;
+  for (const std::vector<int>& chosen : {std::vector<int>{}, std::vector<int>{0}}) {
+    const Mask mask = render_silhouette(s, chosen, SilhouetteOptions{});
+    const auto polys = trace_outlines(mask, 0.5, 1, 1);
+    ASSERT_EQ(polys.size(), 1u);
+    EXPECT_NEAR(signed_area(polys[0].outer), 50 * 60, 220 * 0.25 + 1);  // the clipped half, opaque
+  }
+}
+
 }  // namespace
 }  // namespace aniclipart::rig

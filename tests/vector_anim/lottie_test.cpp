@@ -320,6 +320,42 @@ TEST(lottie_json, element_opacity_fades_fill_and_stroke_as_one_in_rlottie) {
   EXPECT_LE(test::mean_abs_diff(test::render_ours(a.frames[0]), im), 1.0 / 255);
 }
 
+TEST(lottie_json, clip_and_luminance_masks_are_track_mattes_in_rlottie) {
+  using Role = svg::OpacityGroup::Role;
+  // Red clipped to a small square (alpha matte), blue under a grey luminance mask (luma matte).
+  VectorAnimation a = two_squares(2);
+  for (svg::Scene& s : a.frames) {
+    s.opacity_groups = {{"host1", 1, -1, Role::Content}, {"clip", 1, 0, Role::MaskAlpha},
+                        {"host2", 1, -1, Role::Content}, {"mask", 1, 2, Role::MaskLuminance}};
+    svg::Path red = s.paths[0], blue = s.paths[1];
+    red.opacity_group = 0;
+    blue.opacity_group = 2;
+    svg::Path clip = square("clip", 10, 10, 12, {0, 0, 0, 1});
+    clip.opacity_group = 1;
+    svg::Path grey = square("grey", 24, 16, 30, {0.5f, 0.5f, 0.5f, 1});
+    grey.opacity_group = 3;
+    s.paths = {red, clip, blue, grey};
+  }
+  const std::string text = lottie_json(a);
+  const json j = json::parse(text);
+  // Top first: the luma matte, the blue precomposition, the alpha matte, the red precomposition.
+  ASSERT_EQ(j["layers"].size(), 4u);
+  EXPECT_EQ(j["layers"][0]["td"], 1);
+  EXPECT_EQ(j["layers"][1]["tt"], 3);
+  EXPECT_EQ(j["layers"][2]["td"], 1);
+  EXPECT_EQ(j["layers"][3]["tt"], 1);
+  const test::RgbImage im = test::render_rlottie(text, 0, 64, 48);
+  const float* clipped = &im.rgb[3 * (12 * 64 + 12)];  // red inside the clip square
+  EXPECT_NEAR(clipped[0], 1.0, 0.02);
+  EXPECT_NEAR(clipped[1], 0.0, 0.02);
+  const float* outside = &im.rgb[3 * (30 * 64 + 12)];  // red's square outside the clip: white
+  EXPECT_NEAR(outside[1], 1.0, 0.02);
+  const float* half = &im.rgb[3 * (40 * 64 + 40)];  // blue at half (the mask's luminance) over white
+  EXPECT_NEAR(half[0], 0.5, 0.03);
+  EXPECT_NEAR(half[2], 1.0, 0.03);
+  EXPECT_LE(test::mean_abs_diff(test::render_ours(a.frames[0]), im), 1.5 / 255);
+}
+
 // The acceptance check: rlottie's render of each frame of our Lottie matches our own render of
 // the frame (the layered twemoji with half its paths in an opacity group). Threshold: mean absolute
 // RGB difference over white ≤ 3/255 per frame (anti-aliasing; radial gradients under non-similar
