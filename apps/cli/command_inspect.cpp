@@ -2,6 +2,7 @@
 // (id, element, groups, contours, segments, points, bounding box, paints), totals, warnings.
 #include <CLI/CLI.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <iostream>
@@ -136,14 +137,21 @@ void run_inspect(const std::string& input, bool json) {
                                     {"points", points}}},
                         {"bbox", box_json(all)},
                         {"warnings", scene.warnings}};
-    for (const auto& g : scene.opacity_groups)
-      j["opacity_groups"].push_back({{"id", g.id}, {"opacity", g.opacity}, {"parent", g.parent}});
+    for (const auto& g : scene.opacity_groups) {
+      const char* role = g.role == svg::OpacityGroup::Role::Content     ? "content"
+                         : g.role == svg::OpacityGroup::Role::MaskAlpha ? "mask-alpha"
+                                                                        : "mask-luminance";
+      j["opacity_groups"].push_back({{"id", g.id}, {"opacity", g.opacity}, {"parent", g.parent}, {"role", role}});
+    }
     std::cout << j.dump(2) << "\n";
     return;
   }
   std::cout << "file: " << input << "\n"
             << "size: " << scene.width << " x " << scene.height << " px\n"
-            << text.str() << "opacity groups: " << scene.opacity_groups.size() << "\n"
+            << text.str() << "opacity groups: " << scene.opacity_groups.size() << " (of them masks: "
+            << std::count_if(scene.opacity_groups.begin(), scene.opacity_groups.end(),
+                             [](const svg::OpacityGroup& g) { return g.role != svg::OpacityGroup::Role::Content; })
+            << ")\n"
             << "totals: paths=" << scene.paths.size() << " contours=" << contours << " segments=" << segments
             << " points=" << points << "\n"
             << "bbox: " << box_text(all) << "\n"
