@@ -121,6 +121,11 @@ FontLibrary::FontLibrary() : impl_(std::make_unique<Impl>()) {
   impl_->config = FcInitLoadConfigAndFonts();
 }
 
+FontLibrary& FontLibrary::shared() {
+  static FontLibrary* library = new FontLibrary();  // never destroyed: faces may be used until exit
+  return *library;
+}
+
 FontLibrary::~FontLibrary() {
   impl_->faces.clear();
   if (impl_->config) FcConfigDestroy(impl_->config);

@@ -48,6 +48,9 @@ class FontLibrary {
   FontLibrary(const FontLibrary&) = delete;
   FontLibrary& operator=(const FontLibrary&) = delete;
 
+  /// The process-wide library (fontconfig's configuration is loaded once: ~50 ms).
+  static FontLibrary& shared();
+
   /// The best system face for a CSS font-family list (generic names sans-serif, serif,
   /// monospace, cursive, fantasy), weight (100–900) and italic; nullptr when the system has no
   /// font at all. Faces live as long as the library.

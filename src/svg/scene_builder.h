@@ -119,13 +119,12 @@ class SceneBuilder {
   std::vector<PendingGroup> opacity_stack_;
   std::vector<pugi::xml_node> use_stack_;
   std::unordered_map<const void*, int> use_cycle_state_;
-  std::vector<pugi::xml_node> mask_stack_;
-  std::vector<pugi::xml_node> pattern_stack_;
-  double pattern_tiles_ = 0;  ///< pattern tiles expanded so far (the document budget)
-  std::vector<pugi::xml_node> marker_stack_;
-  std::vector<PositionRange> positions_;     ///< the <text> being laid out: elements with x/y/dx/dy
-  std::unique_ptr<FontLibrary> fonts_;       ///< opened on the first <text>   ///< markers being drawn (cycle guard)
-  const std::vector<std::vector<char>>* vertex_ends_ = nullptr;  ///< the path being emitted (markers)  ///< patterns being expanded (cycle guard)  ///< clipPath / mask elements being drawn (cycle guard)
+  std::vector<pugi::xml_node> mask_stack_;     ///< clipPath / mask elements being drawn (cycle guard)
+  std::vector<pugi::xml_node> pattern_stack_;  ///< patterns being expanded (cycle guard)
+  double pattern_tiles_ = 0;                   ///< pattern tiles expanded so far (the document budget)
+  std::vector<pugi::xml_node> marker_stack_;   ///< markers being drawn (cycle guard)
+  std::vector<PositionRange> positions_;       ///< the <text> being laid out: elements with x/y/dx/dy
+  const std::vector<std::vector<char>>* vertex_ends_ = nullptr;  ///< the path being emitted (markers)
   bool emitting_clip_ = false;              ///< emit(): a clipPath child (opaque black, clip-rule)
   size_t visited_ = 0;
   size_t points_ = 0;

@@ -143,7 +143,7 @@ void SceneBuilder::render_text(const pugi::xml_node& el, const Frame& f) {
       }
     }
   }
-  if (!fonts_) fonts_ = std::make_unique<FontLibrary>();
+  FontLibrary& fonts = FontLibrary::shared();
 
   // Layout: runs of one span without positioned characters inside, shaped as one string.
   struct Placed {
@@ -179,7 +179,7 @@ void SceneBuilder::render_text(const pugi::xml_node& el, const Frame& f) {
       for (size_t b = 0; b < t.chars[k].utf8.size(); ++b) char_at_byte.push_back(k);
       run += t.chars[k].utf8;
     }
-    const FontFace* face = fonts_->match(st.font_family, st.font_weight, st.font_italic);
+    const FontFace* face = fonts.match(st.font_family, st.font_weight, st.font_italic);
     if (!face) {
       warnings_.add("no system font for <text>: not rendered");
       return;
