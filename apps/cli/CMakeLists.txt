@@ -1,4 +1,7 @@
 # The thin CLI: argument parsing and exit codes only; every command calls the library.
+# Two binaries: `aniclipart-full` has every command (LibTorch, the video libraries, …);
+# `aniclipart` is the front users call: it runs render, inspect, normalize and --version itself
+# (linked without LibTorch, so it starts in milliseconds) and execs aniclipart-full for the rest.
 set(cli_sources main.cpp)
 foreach(f command_render.cpp command_inspect.cpp command_normalize.cpp command_dev.cpp command_rig.cpp command_pose.cpp
     command_export.cpp command_eval.cpp command_animate.cpp command_studio.cpp command_batch.cpp)
@@ -6,21 +9,26 @@ foreach(f command_render.cpp command_inspect.cpp command_normalize.cpp command_d
     list(APPEND cli_sources ${f})
   endif()
 endforeach()
-add_executable(aniclipart ${cli_sources})
+add_executable(aniclipart-full ${cli_sources})
 # Commands still being built up register only when their file exists (main.cpp checks these).
 foreach(c export eval animate studio batch)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/command_${c}.cpp)
     string(TOUPPER ${c} C)
-    target_compile_definitions(aniclipart PRIVATE ANICLIPART_CLI_HAS_${C}=1)
+    target_compile_definitions(aniclipart-full PRIVATE ANICLIPART_CLI_HAS_${C}=1)
   endif()
 endforeach()
-target_link_libraries(aniclipart PRIVATE aniclipart::core aniclipart_torch CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_link_libraries(aniclipart-full PRIVATE aniclipart::core aniclipart_torch CLI11::CLI11 nlohmann_json::nlohmann_json)
 if(TARGET aniclipart_imageio)
-  target_link_libraries(aniclipart PRIVATE aniclipart::imageio)
+  target_link_libraries(aniclipart-full PRIVATE aniclipart::imageio)
 endif()
 foreach(m svg raster models rig motion deform guidance video vector_anim anim eval animate studio batch)
   if(TARGET aniclipart_${m})
-    target_link_libraries(aniclipart PRIVATE aniclipart::${m})
+    target_link_libraries(aniclipart-full PRIVATE aniclipart::${m})
   endif()
 endforeach()
-install(TARGETS aniclipart RUNTIME DESTINATION bin)
+
+add_executable(aniclipart launcher.cpp command_render.cpp command_inspect.cpp command_normalize.cpp)
+target_link_libraries(aniclipart PRIVATE aniclipart::core aniclipart::svg aniclipart::raster_core aniclipart::imageio
+                      CLI11::CLI11 nlohmann_json::nlohmann_json)
+add_dependencies(aniclipart aniclipart-full)  # building the front builds what it hands over to
+install(TARGETS aniclipart aniclipart-full RUNTIME DESTINATION bin)

@@ -3,15 +3,13 @@
 // normalized N×N scene with --canvas N.
 #include <CLI/CLI.hpp>
 
-#include <ATen/ATen.h>
-
 #include <cstdio>
 #include <optional>
 #include <string>
 
 #include "aniclipart/core/error.h"
 #include "aniclipart/imageio/png.h"
-#include "aniclipart/raster/render.h"
+#include "aniclipart/raster/render_rgba.h"
 #include "aniclipart/svg/document_size.h"
 #include "aniclipart/svg/normalize.h"
 #include "aniclipart/svg/parse_color.h"
@@ -58,11 +56,10 @@ void run_render(const RenderArgs& a) {
     opt.background = *c;
   }
   opt.tolerance = a.tolerance;
-  const at::Tensor rgba8 = raster::to_straight_rgba8(raster::render_scene(scene, opt));
   imageio::ImageRgba8 img;
   img.width = opt.width;
   img.height = opt.height;
-  img.pixels.assign(rgba8.data_ptr<uint8_t>(), rgba8.data_ptr<uint8_t>() + rgba8.numel());
+  img.pixels = raster::to_straight_rgba8(raster::render_scene_rgba(scene, opt));
   imageio::write_png(a.output, img);
 }
 

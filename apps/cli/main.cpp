@@ -1,5 +1,6 @@
-// aniclipart — the command-line tool. Exit codes: 0 success, 1 usage error, 2 bad input,
-// 3 internal error.
+// aniclipart-full — every command of the command-line tool (the `aniclipart` front, launcher.cpp,
+// runs the LibTorch-free ones itself and hands the others here). Exit codes: 0 success, 1 usage
+// error, 2 bad input, 3 internal error.
 #include <ATen/Parallel.h>
 #include <c10/util/Exception.h>
 #include <CLI/CLI.hpp>
@@ -13,6 +14,7 @@
 #include "aniclipart/core/atomic_file.h"
 #include "aniclipart/core/error.h"
 #include "commands.h"
+#include "run_app.h"
 
 namespace {
 // LibTorch defaults to one thread per physical core (1 on a 2-vCPU machine); use every CPU unless
@@ -28,7 +30,7 @@ int main(int argc, char** argv) {
   configure_threads();
   CLI::App app{"aniclipart: text-guided animation of static clipart (SVG, PNG)", "aniclipart"};
   app.require_subcommand(1);
-  app.set_version_flag("--version", "aniclipart 0.1.0");
+  app.set_version_flag("--version", aniclipart::cli::version_text());
   aniclipart::cli::add_render_command(app);
   aniclipart::cli::add_inspect_command(app);
   aniclipart::cli::add_normalize_command(app);
@@ -50,28 +52,12 @@ int main(int argc, char** argv) {
 #ifdef ANICLIPART_CLI_HAS_ANIMATE
   aniclipart::cli::add_animate_command(app);
 #endif
-  aniclipart::core::install_interrupt_cleanup();
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::CallForHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::CallForAllHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::CallForVersion& e) {
-    return app.exit(e);
-  } catch (const CLI::ParseError& e) {
-    app.exit(e);
-    return 1;
-  } catch (const aniclipart::Error& e) {
-    std::fprintf(stderr, "aniclipart: error: %s\n", e.what());
-    return e.exit_code();
-  } catch (const c10::Error& e) {
-    // LibTorch's own failures: its message without the C++ backtrace (which means nothing to users).
-    std::fprintf(stderr, "aniclipart: internal error (LibTorch): %s\n", e.what_without_backtrace());
-    return 3;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "aniclipart: internal error: %s\n", e.what());
-    return 3;
-  }
-  return 0;
+  return aniclipart::cli::run_app(app, argc, argv, [](const std::exception& e) {
+    if (const auto* c10 = dynamic_cast<const c10::Error*>(&e)) {
+      // LibTorch's own failures: its message without the C++ backtrace (which means nothing to users).
+      std::fprintf(stderr, "aniclipart: internal error (LibTorch): %s\n", c10->what_without_backtrace());
+      return 3;
+    }
+    return 0;
+  });
 }

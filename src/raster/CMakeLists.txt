@@ -1,17 +1,26 @@
-aniclipart_add_module(raster
+# The CPU kernels and the plain renderer, without LibTorch (the fast-starting CLI commands use it).
+aniclipart_add_module(raster_core
   SOURCES
+    parallel.cpp
     flatten.cpp
     stroke_outline.cpp
     paint_kernel.cpp
-    render.cpp
     layer_geometry.cpp
+    layout.cpp
     rasterize_cpu.cpp
+    render_rgba.cpp
+  PUBLIC_DEPS aniclipart::core)
+
+# The tensor side: autograd, batches of frames, the device kernels, the textured-mesh warp.
+aniclipart_add_module(raster
+  SOURCES
+    render.cpp
     rasterize_emulated.cpp
     warp_texture_emulated.cpp
     rasterize.cpp
     warp_texture_cpu.cpp
     warp_texture.cpp
-  PUBLIC_DEPS aniclipart::core aniclipart_torch
+  PUBLIC_DEPS aniclipart::core aniclipart::raster_core aniclipart_torch
   PCH_TORCH)
 
 # The device kernels (device_kernels.h) on CUDA: cuda_backend.cu needs no LibTorch, so it is its own

@@ -5,7 +5,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "aniclipart/raster/rasterize.h"
+#include "aniclipart/raster/layout.h"
 #include "coverage_kernel.h"
 #include "stroke_outline.h"
 

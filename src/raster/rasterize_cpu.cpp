@@ -5,8 +5,6 @@
 // and the chain rule goes back through the stroke outline and the flattening to the control points.
 #include "rasterize_cpu.h"
 
-#include <ATen/Parallel.h>
-
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -16,6 +14,7 @@
 #include "coverage_kernel.h"
 #include "layer_geometry.h"
 #include "paint_kernel.h"
+#include "parallel.h"
 
 namespace aniclipart::raster {
 namespace {
@@ -55,7 +54,7 @@ inline Px<T> layer_color(const LayerSpec& l, const PaintSampler& s, const T* c, 
 template <typename T>
 std::vector<LayerGeometry<T>> build_all(const RasterLayout& layout, const T* points, bool derivs) {
   std::vector<LayerGeometry<T>> geo(layout.layers.size());
-  at::parallel_for(0, static_cast<int64_t>(geo.size()), 1, [&](int64_t b, int64_t e) {
+  parallel_for(0, static_cast<int64_t>(geo.size()), 1, [&](int64_t b, int64_t e) {
     for (int64_t i = b; i < e; ++i) geo[i] = build_layer_geometry<T>(layout, layout.layers[i], points, derivs);
   });
   return geo;
@@ -80,7 +79,7 @@ void rasterize_forward_cpu(const RasterLayout& layout, const T* points, const T*
   const auto samplers = gradient_samplers(layout);
   const int W = layout.width;
   const svg::Rgba bg = layout.background;
-  at::parallel_for(0, layout.height, 4, [&](int64_t yb, int64_t ye) {
+  parallel_for(0, layout.height, 4, [&](int64_t yb, int64_t ye) {
     std::vector<std::vector<T>> bufs, masks;  // per open level: RGBA row, and its mask's value per pixel
     std::vector<int> chain;
     for (int64_t yy = yb; yy < ye; ++yy) {
@@ -188,7 +187,7 @@ void rasterize_backward_cpu(const RasterLayout& layout, const T* points, const T
   for (size_t l = 0; l < L; ++l) gw[l].assign(geo[l].wbar.size(), T(0));
   std::mutex color_mutex;
 
-  at::parallel_for(0, layout.height, 4, [&](int64_t yb, int64_t ye) {
+  parallel_for(0, layout.height, 4, [&](int64_t yb, int64_t ye) {
     std::vector<T> gcol(L * 4, T(0));
     std::vector<TapeEntry<T>> tape;
     std::vector<Px<T>> st, gst;
@@ -324,7 +323,7 @@ void rasterize_backward_cpu(const RasterLayout& layout, const T* points, const T
   // Edge pass, parallel over paths (a path's points are touched only by its own layers).
   std::vector<std::vector<int>> layers_of_path(layout.paths.size());
   for (size_t l = 0; l < L; ++l) layers_of_path[layout.layers[l].path].push_back(static_cast<int>(l));
-  at::parallel_for(0, static_cast<int64_t>(layout.paths.size()), 1, [&](int64_t pb, int64_t pe) {
+  parallel_for(0, static_cast<int64_t>(layout.paths.size()), 1, [&](int64_t pb, int64_t pe) {
     std::vector<std::vector<svg::Vec2>> dv;
     for (int64_t p = pb; p < pe; ++p) {
       for (int l : layers_of_path[p]) {

@@ -1,7 +1,7 @@
 // CPU kernels of raster::rasterize, one frame at a time: forward and backward side by side.
 #pragma once
 
-#include "aniclipart/raster/rasterize.h"
+#include "aniclipart/raster/layout.h"
 
 namespace aniclipart::raster {
 
