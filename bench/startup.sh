@@ -34,3 +34,8 @@ row "aniclipart inspect" "'$bin' inspect '$svg'"
 row "aniclipart render (PNG)" "'$bin' render '$svg' -o '$tmp/o.png'"
 row "aniclipart normalize" "'$bin' normalize '$svg' -o '$tmp/n.svg'"
 row "aniclipart rig" "'$bin' rig '$svg' -o '$tmp/rig2.json'"
+full=$(dirname "$bin")/aniclipart-full
+if [ -x "$full" ]; then
+  row "aniclipart-full --version (LibTorch loaded)" "'$full' --version"
+  row "aniclipart-full render (PNG)" "'$full' render '$svg' -o '$tmp/f.png'"
+fi

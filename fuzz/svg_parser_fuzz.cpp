@@ -12,8 +12,9 @@
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const std::string text(reinterpret_cast<const char*>(data), size);
   aniclipart::svg::ReadOptions options;
-  options.max_elements = 20000;  // keep each input fast; the limits themselves are tested elsewhere
-  options.max_points = 200000;
+  options.max_elements = 4000;  // keep each input fast under the sanitizers (patterns and markers
+                                 // multiply elements); the limits themselves are tested elsewhere
+  options.max_points = 50000;
   try {
     const aniclipart::svg::Scene scene = aniclipart::svg::read_svg_string(text, "fuzz.svg", options);
     // The writer's output must always be readable again.
