@@ -18,7 +18,7 @@ if(NOT (Python3_FOUND AND pybind11_FOUND AND ANICLIPART_TORCH_PYTHON))
 endif()
 
 pybind11_add_module(_aniclipart MODULE NO_EXTRAS src/module.cpp src/scene.cpp src/rig.cpp src/animation.cpp)
-target_link_libraries(_aniclipart PRIVATE aniclipart::animate aniclipart::anim aniclipart::rig aniclipart::svg
+target_link_libraries(_aniclipart PRIVATE aniclipart::animate aniclipart::anim aniclipart::rig aniclipart::rig_bitmap aniclipart::svg
   aniclipart::raster aniclipart::deform aniclipart::eval aniclipart::imageio aniclipart::core aniclipart_torch ${ANICLIPART_TORCH_PYTHON}
   nlohmann_json::nlohmann_json)
 target_compile_definitions(_aniclipart PRIVATE TORCH_EXTENSION_NAME=_aniclipart)

@@ -21,14 +21,14 @@ target_link_libraries(aniclipart-full PRIVATE aniclipart::core aniclipart_torch 
 if(TARGET aniclipart_imageio)
   target_link_libraries(aniclipart-full PRIVATE aniclipart::imageio)
 endif()
-foreach(m svg raster models rig motion deform guidance video vector_anim anim eval animate studio batch)
+foreach(m svg raster models rig rig_bitmap motion deform guidance video vector_anim anim eval animate studio batch)
   if(TARGET aniclipart_${m})
     target_link_libraries(aniclipart-full PRIVATE aniclipart::${m})
   endif()
 endforeach()
 
-add_executable(aniclipart launcher.cpp command_render.cpp command_inspect.cpp command_normalize.cpp)
-target_link_libraries(aniclipart PRIVATE aniclipart::core aniclipart::svg aniclipart::raster_core aniclipart::imageio
+add_executable(aniclipart launcher.cpp command_render.cpp command_inspect.cpp command_normalize.cpp command_rig.cpp)
+target_link_libraries(aniclipart PRIVATE aniclipart::core aniclipart::svg aniclipart::raster_core aniclipart::rig aniclipart::imageio
                       CLI11::CLI11 nlohmann_json::nlohmann_json)
 add_dependencies(aniclipart aniclipart-full)  # building the front builds what it hands over to
 install(TARGETS aniclipart aniclipart-full RUNTIME DESTINATION bin)

@@ -1,5 +1,5 @@
 // aniclipart — the command-line tool's front. The commands that need no LibTorch (render,
-// inspect, normalize, --version) run here, in a process that starts in milliseconds; every other
+// inspect, normalize, rig, --version) run here, in a process that starts in milliseconds; every other
 // command is handed to aniclipart-full (beside this binary, or $ANICLIPART_FULL) by exec, with the
 // same arguments, so it behaves exactly as if called directly.
 #include <CLI/CLI.hpp>
@@ -30,7 +30,7 @@ std::string full_binary() {
 
 bool runs_here(const char* first) {
   const std::string a = first ? first : "";
-  return a == "render" || a == "inspect" || a == "normalize" || a == "--version";
+  return a == "render" || a == "inspect" || a == "normalize" || a == "rig" || a == "--version";
 }
 
 }  // namespace
@@ -49,5 +49,6 @@ int main(int argc, char** argv) {
   aniclipart::cli::add_render_command(app);
   aniclipart::cli::add_inspect_command(app);
   aniclipart::cli::add_normalize_command(app);
+  aniclipart::cli::add_rig_command(app);
   return aniclipart::cli::run_app(app, argc, argv, [](const std::exception&) { return 0; });
 }

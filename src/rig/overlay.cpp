@@ -2,7 +2,6 @@
 // their names (OpenCV's Hershey font) when the rig has any.
 #include "aniclipart/rig/overlay.h"
 
-#include <ATen/ATen.h>
 
 #include <cmath>
 #include <cstring>
@@ -11,7 +10,7 @@
 #include <string>
 
 #include "aniclipart/core/error.h"
-#include "aniclipart/raster/render.h"
+#include "aniclipart/raster/render_rgba.h"
 
 namespace aniclipart::rig {
 
@@ -48,12 +47,10 @@ imageio::ImageRgba8 render_rig_overlay(const svg::Scene& scene, const Rig& rig, 
   ro.height = H;
   ro.view = svg::Affine::scale(scale, scale);
   ro.background = {1, 1, 1, 1};
-  const at::Tensor rgba = raster::to_straight_rgba8(raster::render_scene(scene, ro)).contiguous();
   imageio::ImageRgba8 out;
   out.width = W;
   out.height = H;
-  out.pixels.resize(static_cast<size_t>(W) * H * 4);
-  std::memcpy(out.pixels.data(), rgba.data_ptr<uint8_t>(), out.pixels.size());
+  out.pixels = raster::to_straight_rgba8(raster::render_scene_rgba(scene, ro));
   cv::Mat img(H, W, CV_8UC4, out.pixels.data());
   // Fade the clipart so the rig stands out.
   img = img * 0.55 + cv::Scalar(255, 255, 255, 255) * 0.45;

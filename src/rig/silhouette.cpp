@@ -1,8 +1,6 @@
 // Silhouette masks (CPU rasterizer) and their tracing into outline polygons (OpenCV).
 #include "aniclipart/rig/silhouette.h"
 
-#include <ATen/ATen.h>
-
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -10,7 +8,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "aniclipart/core/error.h"
-#include "aniclipart/raster/render.h"
+#include "aniclipart/raster/render_rgba.h"
 
 namespace aniclipart::rig {
 
@@ -125,12 +123,10 @@ Mask render_silhouette(const svg::Scene& scene, const std::vector<int>& paths, c
   ro.width = mask.width;
   ro.height = mask.height;
   ro.view = svg::Affine::translate(mask.offset_x, mask.offset_y) * svg::Affine::scale(mask.scale, mask.scale);
-  const at::Tensor img = raster::render_scene(s, ro);
-  const at::Tensor alpha = img.select(2, 3).contiguous();
-  const float* a = alpha.data_ptr<float>();
+  const raster::RgbaImage img = raster::render_scene_rgba(s, ro);
   mask.pixels.resize(static_cast<size_t>(mask.width) * mask.height);
   const float thr = static_cast<float>(options.threshold);
-  for (size_t i = 0; i < mask.pixels.size(); ++i) mask.pixels[i] = a[i] > thr ? 255 : 0;
+  for (size_t i = 0; i < mask.pixels.size(); ++i) mask.pixels[i] = img.pixels[4 * i + 3] > thr ? 255 : 0;
   // Keep a one-pixel empty frame so contours never run along the image border.
   for (int x = 0; x < mask.width; ++x) mask.pixels[x] = mask.pixels[static_cast<size_t>(mask.height - 1) * mask.width + x] = 0;
   for (int y = 0; y < mask.height; ++y) mask.pixels[static_cast<size_t>(y) * mask.width] = mask.pixels[static_cast<size_t>(y) * mask.width + mask.width - 1] = 0;

@@ -17,7 +17,7 @@ add_custom_command(OUTPUT ${studio_assets_cpp}
 aniclipart_add_module(studio
   SOURCES workspace.cpp projects.cpp runs.cpp server.cpp ${studio_assets_cpp}
   PUBLIC_DEPS aniclipart::core
-  PRIVATE_DEPS aniclipart::animate aniclipart::anim aniclipart::rig aniclipart::svg aniclipart::imageio
+  PRIVATE_DEPS aniclipart::animate aniclipart::anim aniclipart::rig aniclipart::rig_bitmap aniclipart::svg aniclipart::imageio
                aniclipart::deform aniclipart::raster aniclipart::vector_anim aniclipart::video
                nlohmann_json::nlohmann_json PkgConfig::CPP_HTTPLIB PkgConfig::ANICLIPART_LIBZIP aniclipart_torch)
 

@@ -7,7 +7,7 @@ if(TARGET aniclipart::svg)
 endif()
 aniclipart_add_test(rig_tests
   SOURCES ${_rig_test_sources}
-  DEPS aniclipart::rig ${_rig_test_svg})
+  DEPS aniclipart::rig aniclipart::rig_bitmap ${_rig_test_svg})
 if(TARGET aniclipart::svg)
   # 200 openclipart people/animals + 200 twemoji files: minutes, so labelled slow.
   aniclipart_add_test(rig_corpus_tests
@@ -27,13 +27,13 @@ if(TARGET aniclipart::svg AND TARGET aniclipart::deform)
   # The bitmap route against the vector route (rig → ARAP → warp_texture vs warp_scene → render).
   aniclipart_add_test(rig_bitmap_tests
     SOURCES bitmap_pipeline_test.cpp
-    DEPS aniclipart::rig aniclipart::svg aniclipart::deform)
+    DEPS aniclipart::rig aniclipart::rig_bitmap aniclipart::svg aniclipart::deform)
   if(TARGET aniclipart::imageio)
     # rig / pose / normalize on PNG input, driven through CLI11 (per-test scratch folders).
     aniclipart_add_test(rig_bitmap_cli_tests
       SOURCES cli_bitmap_test.cpp ${PROJECT_SOURCE_DIR}/apps/cli/command_rig.cpp
               ${PROJECT_SOURCE_DIR}/apps/cli/command_pose.cpp ${PROJECT_SOURCE_DIR}/apps/cli/command_normalize.cpp
-      DEPS aniclipart::rig aniclipart::svg aniclipart::deform aniclipart::raster aniclipart::imageio CLI11::CLI11
+      DEPS aniclipart::rig aniclipart::rig_bitmap aniclipart::svg aniclipart::deform aniclipart::raster aniclipart::imageio CLI11::CLI11
            nlohmann_json::nlohmann_json)
     target_include_directories(rig_bitmap_cli_tests PRIVATE ${PROJECT_SOURCE_DIR}/apps/cli)
     # The pose command may play through the anim module (and write frames through video) when built.
