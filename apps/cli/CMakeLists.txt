@@ -1,7 +1,8 @@
 # The thin CLI: argument parsing and exit codes only; every command calls the library.
-# Two binaries: `aniclipart-full` has every command (LibTorch, the video libraries, …);
+# Three binaries: `aniclipart-full` has every command (LibTorch, the video libraries, …);
 # `aniclipart` is the front users call: it runs render, inspect, normalize and --version itself
-# (linked without LibTorch, so it starts in milliseconds) and execs aniclipart-full for the rest.
+# (linked without LibTorch, so it starts in milliseconds), execs `aniclipart-rig` (CGAL, OpenCV, no
+# LibTorch) for rig and aniclipart-full for the rest.
 set(cli_sources main.cpp)
 foreach(f command_render.cpp command_inspect.cpp command_normalize.cpp command_dev.cpp command_rig.cpp command_pose.cpp
     command_export.cpp command_eval.cpp command_animate.cpp command_studio.cpp command_batch.cpp)
@@ -27,8 +28,13 @@ foreach(m svg raster models rig rig_bitmap motion deform guidance video vector_a
   endif()
 endforeach()
 
-add_executable(aniclipart launcher.cpp command_render.cpp command_inspect.cpp command_normalize.cpp command_rig.cpp)
-target_link_libraries(aniclipart PRIVATE aniclipart::core aniclipart::svg aniclipart::raster_core aniclipart::rig aniclipart::imageio
+add_executable(aniclipart launcher.cpp command_render.cpp command_inspect.cpp command_normalize.cpp)
+target_link_libraries(aniclipart PRIVATE aniclipart::core aniclipart::svg aniclipart::raster_core aniclipart::imageio
                       CLI11::CLI11 nlohmann_json::nlohmann_json)
-add_dependencies(aniclipart aniclipart-full)  # building the front builds what it hands over to
-install(TARGETS aniclipart aniclipart-full RUNTIME DESTINATION bin)
+# rig: CGAL and OpenCV but no LibTorch, in its own binary so that the front stays small.
+add_executable(aniclipart-rig launcher.cpp command_rig.cpp)
+target_compile_definitions(aniclipart-rig PRIVATE ANICLIPART_LAUNCHER_RIG=1)
+target_link_libraries(aniclipart-rig PRIVATE aniclipart::core aniclipart::svg aniclipart::rig aniclipart::imageio
+                      CLI11::CLI11 nlohmann_json::nlohmann_json)
+add_dependencies(aniclipart aniclipart-full aniclipart-rig)  # building the front builds what it hands over to
+install(TARGETS aniclipart aniclipart-rig aniclipart-full RUNTIME DESTINATION bin)

@@ -1,7 +1,9 @@
-// aniclipart — the command-line tool's front. The commands that need no LibTorch (render,
-// inspect, normalize, rig, --version) run here, in a process that starts in milliseconds; every other
-// command is handed to aniclipart-full (beside this binary, or $ANICLIPART_FULL) by exec, with the
-// same arguments, so it behaves exactly as if called directly.
+// aniclipart — the command-line tool's front. render, inspect, normalize and --version run here, in
+// a process without LibTorch that starts in milliseconds; rig is handed to aniclipart-rig (CGAL and
+// OpenCV, still no LibTorch), every other command to aniclipart-full — by exec, with the same
+// arguments, so each behaves exactly as if called directly. The binaries are found beside this one
+// (or through $ANICLIPART_RIG, $ANICLIPART_FULL). Built with ANICLIPART_LAUNCHER_RIG, this file is
+// aniclipart-rig.
 #include <CLI/CLI.hpp>
 #include <unistd.h>
 
@@ -17,38 +19,43 @@
 
 namespace {
 
-std::string full_binary() {
-  if (const char* env = std::getenv("ANICLIPART_FULL"); env && *env) return env;
+// The binary `name` beside this one (or $env_override).
+std::string sibling(const char* name, const char* env_override) {
+  if (const char* env = std::getenv(env_override); env && *env) return env;
   char self[PATH_MAX];
   const ssize_t n = ::readlink("/proc/self/exe", self, sizeof(self) - 1);
-  if (n <= 0) return "aniclipart-full";  // found on the PATH by execvp
+  if (n <= 0) return name;  // found on the PATH by execvp
   self[n] = 0;
   std::string dir(self);
   dir.resize(dir.rfind('/') + 1);
-  return dir + "aniclipart-full";
+  return dir + name;
 }
 
-bool runs_here(const char* first) {
-  const std::string a = first ? first : "";
-  return a == "render" || a == "inspect" || a == "normalize" || a == "rig" || a == "--version";
+[[noreturn]] void hand_over(const std::string& binary, char** argv) {
+  ::execvp(binary.c_str(), argv);
+  std::fprintf(stderr, "aniclipart: internal error: cannot run %s (%s); it is built and installed beside aniclipart\n",
+               binary.c_str(), std::strerror(errno));
+  std::exit(3);
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc < 2 || !runs_here(argv[1])) {
-    const std::string full = full_binary();
-    ::execvp(full.c_str(), argv);
-    std::fprintf(stderr, "aniclipart: internal error: cannot run %s (%s); it is built and installed beside aniclipart\n",
-                 full.c_str(), std::strerror(errno));
-    return 3;
-  }
+  const std::string first = argc > 1 ? argv[1] : "";
   CLI::App app{"aniclipart: text-guided animation of static clipart (SVG, PNG)", "aniclipart"};
   app.require_subcommand(1);
   app.set_version_flag("--version", aniclipart::cli::version_text());
+#ifdef ANICLIPART_LAUNCHER_RIG
+  // aniclipart-rig: rigging needs CGAL and OpenCV but no LibTorch.
+  if (first != "rig") hand_over(sibling("aniclipart-full", "ANICLIPART_FULL"), argv);
+  aniclipart::cli::add_rig_command(app);
+#else
+  if (first == "rig") hand_over(sibling("aniclipart-rig", "ANICLIPART_RIG"), argv);
+  if (!(first == "render" || first == "inspect" || first == "normalize" || first == "--version"))
+    hand_over(sibling("aniclipart-full", "ANICLIPART_FULL"), argv);
   aniclipart::cli::add_render_command(app);
   aniclipart::cli::add_inspect_command(app);
   aniclipart::cli::add_normalize_command(app);
-  aniclipart::cli::add_rig_command(app);
+#endif
   return aniclipart::cli::run_app(app, argc, argv, [](const std::exception&) { return 0; });
 }
