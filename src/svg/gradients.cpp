@@ -9,6 +9,7 @@
 #include "aniclipart/svg/parse_transform.h"
 #include "svg/number_lexer.h"
 #include "svg/style.h"
+#include "svg/xml_names.h"
 
 namespace aniclipart::svg::detail {
 
@@ -18,12 +19,6 @@ std::string_view local(const pugi::xml_node& n) {
   std::string_view s(n.name());
   if (s.compare(0, 4, "svg:") == 0) s.remove_prefix(4);
   return s;
-}
-
-const char* href_of(const pugi::xml_node& n) {
-  if (const auto a = n.attribute("href")) return a.value();
-  if (const auto a = n.attribute("xlink:href")) return a.value();
-  return "";
 }
 
 // The href chain starting at `el`, cycle-safe.

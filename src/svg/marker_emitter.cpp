@@ -11,6 +11,7 @@
 #include "aniclipart/svg/length.h"
 #include "svg/number_lexer.h"
 #include "svg/scene_builder.h"
+#include "svg/xml_names.h"
 
 namespace aniclipart::svg::detail {
 
@@ -143,15 +144,9 @@ void SceneBuilder::render_markers(const std::vector<Contour>& contours, const Fr
   const double stroke_width = length_to_px(f.style.stroke_width, f.style.font_size, diag);
   auto marker_element = [&](const std::string& ref) -> pugi::xml_node {
     if (ref.empty()) return {};
-    std::string_view t = trim(ref);
-    if (t.size() < 6 || t.substr(0, 4) != "url(") return {};
-    std::string_view id = trim(t.substr(4, t.find(')') - 4));
-    if (id.size() >= 2 && (id.front() == '"' || id.front() == '\'')) id = id.substr(1, id.size() - 2);
-    if (id.size() < 2 || id[0] != '#') return {};
-    const auto it = ids_.find(std::string(id.substr(1)));
-    const char* n = it == ids_.end() ? "" : it->second.name();
-    if (std::strncmp(n, "svg:", 4) == 0) n += 4;
-    if (std::strcmp(n, "marker") != 0) {
+    const std::string id = url_reference_id(ref);
+    const auto it = id.empty() ? ids_.end() : ids_.find(id);
+    if (it == ids_.end() || svg_element_name(it->second) != "marker") {
       warnings_.add("marker references a missing or non-<marker> element (ignored)");
       return {};
     }

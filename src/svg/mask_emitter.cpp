@@ -15,30 +15,11 @@
 #include "aniclipart/svg/parse_transform.h"
 #include "svg/number_lexer.h"
 #include "svg/scene_builder.h"
+#include "svg/xml_names.h"
 
 namespace aniclipart::svg::detail {
 
 namespace {
-
-std::string local_of(const pugi::xml_node& n) {
-  const char* name = n.name();
-  if (std::strncmp(name, "svg:", 4) == 0) return name + 4;
-  if (std::strchr(name, ':')) return "";
-  return name;
-}
-
-// "url(#id)" → "id"; "" when the value is not a local reference.
-std::string url_id(const std::string& v) {
-  std::string_view t = trim(v);
-  if (t.size() < 6 || !iequals(t.substr(0, 4), "url(")) return "";
-  const size_t close = t.find(')');
-  if (close == std::string_view::npos) return "";
-  std::string_view ref = trim(t.substr(4, close - 4));
-  if (ref.size() >= 2 && (ref.front() == '"' || ref.front() == '\'') && ref.back() == ref.front())
-    ref = trim(ref.substr(1, ref.size() - 2));
-  if (ref.size() < 2 || ref[0] != '#') return "";
-  return std::string(ref.substr(1));
-}
 
 bool is_shape(const std::string& n) {
   return n == "path" || n == "rect" || n == "circle" || n == "ellipse" || n == "line" || n == "polyline" ||
@@ -52,9 +33,9 @@ Affine bbox_units(const Box& b) { return {b.width(), 0, 0, b.height(), b.x0, b.y
 
 pugi::xml_node SceneBuilder::mask_reference(const std::string& value, const char* element_name) {
   if (value.empty()) return {};
-  const std::string id = url_id(value);
+  const std::string id = url_reference_id(value);
   const auto it = id.empty() ? ids_.end() : ids_.find(id);
-  if (it == ids_.end() || local_of(it->second) != element_name) {
+  if (it == ids_.end() || svg_element_name(it->second) != element_name) {
     warnings_.add(str_cat(element_name[0] == 'c' ? "clip-path" : "mask", " references a missing or non-<",
                           element_name, "> element (ignored)"));
     return {};
@@ -124,7 +105,7 @@ void SceneBuilder::with_masks(const pugi::xml_node& el, const Frame& f, const st
 // reference element's own clip-path / mask (nested) and, for masks, the mask region.
 void SceneBuilder::render_mask_group(const pugi::xml_node& ref, const Affine& ctm, double vp_w, double vp_h,
                                      const Box& bbox) {
-  const bool is_clip = local_of(ref) == "clipPath";
+  const bool is_clip = svg_element_name(ref) == "clipPath";
   const ComputedStyle ref_style = lineage_style(ref);
   const bool obb = is_clip ? trim(ref.attribute("clipPathUnits").value()) == "objectBoundingBox"
                            : trim(ref.attribute("maskContentUnits").value()) == "objectBoundingBox";
@@ -191,7 +172,7 @@ void SceneBuilder::render_mask_group(const pugi::xml_node& ref, const Affine& ct
 void SceneBuilder::render_clip_children(const pugi::xml_node& clip, const Frame& f) {
   for (pugi::xml_node c = clip.first_child(); c; c = c.next_sibling()) {
     if (c.type() != pugi::node_element) continue;
-    std::string name = local_of(c);
+    std::string name = svg_element_name(c);
     pugi::xml_node shape = c;
     Frame cf;
     cf.style = compute_style(f.style, c, sheet_, warnings_);
@@ -201,14 +182,13 @@ void SceneBuilder::render_clip_children(const pugi::xml_node& clip, const Frame&
     if (!cf.style.display || !cf.style.visible) continue;
     cf.ctm = cf.ctm * element_transform(cf.style, f.vp_w, f.vp_h);
     if (name == "use") {
-      const std::string_view href = trim(c.attribute("href") ? c.attribute("href").value()
-                                                             : c.attribute("xlink:href").value());
+      const std::string_view href = trim(href_of(c));
       const auto it = href.size() > 1 && href[0] == '#' ? ids_.find(std::string(href.substr(1))) : ids_.end();
-      if (it == ids_.end() || !is_shape(local_of(it->second))) continue;  // only shapes are valid
+      if (it == ids_.end() || !is_shape(svg_element_name(it->second))) continue;  // only shapes are valid
       const double fs = cf.style.font_size;
       cf.ctm = cf.ctm * Affine::translate(length_attr(c, "x", 0, f.vp_w, fs), length_attr(c, "y", 0, f.vp_h, fs));
       shape = it->second;
-      name = local_of(shape);
+      name = svg_element_name(shape);
       const std::string clip_of_use = cf.style.clip_path;
       cf.style = compute_style(cf.style, shape, sheet_, warnings_);
       if (!cf.style.display || !cf.style.visible) continue;

@@ -15,22 +15,11 @@
 #include "aniclipart/svg/parse_transform.h"
 #include "svg/number_lexer.h"
 #include "svg/scene_builder.h"
+#include "svg/xml_names.h"
 
 namespace aniclipart::svg::detail {
 
 namespace {
-
-std::string local_name_of(const pugi::xml_node& n) {
-  const char* name = n.name();
-  if (std::strncmp(name, "svg:", 4) == 0) return name + 4;
-  return name;
-}
-
-const char* href(const pugi::xml_node& n) {
-  if (const auto a = n.attribute("href")) return a.value();
-  if (const auto a = n.attribute("xlink:href")) return a.value();
-  return "";
-}
 
 // Tile counts above which a pattern is not expanded (each tile copies the content): per element,
 // and for the whole document (nested patterns multiply; the budget bounds the expansion).
@@ -42,7 +31,7 @@ constexpr double kMaxDocumentPatternTiles = 16384;
 pugi::xml_node SceneBuilder::pattern_of(const PaintSpec& spec) const {
   if (spec.kind != PaintSpec::Kind::Url) return {};
   const auto it = ids_.find(spec.url);
-  if (it == ids_.end() || local_name_of(it->second) != "pattern") return {};
+  if (it == ids_.end() || svg_element_name(it->second) != "pattern") return {};
   return it->second;
 }
 
@@ -124,10 +113,10 @@ bool SceneBuilder::render_pattern_host(const pugi::xml_node& pattern, double pai
   // The href chain: attributes from the first element that has them, children likewise.
   std::vector<pugi::xml_node> chain{pattern};
   while (chain.size() < 64) {
-    const std::string_view h = trim(href(chain.back()));
+    const std::string_view h = trim(href_of(chain.back()));
     if (h.size() < 2 || h[0] != '#') break;
     const auto it = ids_.find(std::string(h.substr(1)));
-    if (it == ids_.end() || local_name_of(it->second) != "pattern") break;
+    if (it == ids_.end() || svg_element_name(it->second) != "pattern") break;
     if (std::find(chain.begin(), chain.end(), it->second) != chain.end()) break;
     chain.push_back(it->second);
   }

@@ -13,25 +13,11 @@
 #include "aniclipart/svg/parse_transform.h"
 #include "aniclipart/svg/shapes.h"
 #include "svg/number_lexer.h"
+#include "svg/xml_names.h"
 
 namespace aniclipart::svg::detail {
 
 namespace {
-
-// The element's name without an "svg:" prefix; "" for elements of other namespaces
-// (inkscape:, sodipodi:, rdf:, ...), which are never rendered.
-std::string local_name(const pugi::xml_node& n) {
-  const char* name = n.name();
-  if (std::strncmp(name, "svg:", 4) == 0) return name + 4;
-  if (std::strchr(name, ':')) return "";
-  return name;
-}
-
-const char* href_of(const pugi::xml_node& n) {
-  if (const auto a = n.attribute("href")) return a.value();
-  if (const auto a = n.attribute("xlink:href")) return a.value();
-  return "";
-}
 
 bool is_one_of(const std::string& s, std::initializer_list<const char*> names) {
   for (const char* n : names)
@@ -90,7 +76,7 @@ void SceneBuilder::collect() {
       if (depth > options_.max_depth)
         fail(n, str_cat("elements are nested deeper than ", options_.max_depth, " levels"));
       if (const char* id = n.attribute("id").value(); *id) ids_.emplace(id, n);
-      if (local_name(n) == "style") {
+      if (svg_element_name(n) == "style") {
         const char* type = n.attribute("type").value();
         if (!*type || iequals(trim(type), "text/css")) {
           std::string css;
@@ -267,7 +253,7 @@ void SceneBuilder::render_element(const pugi::xml_node& el, const Frame& parent,
                      " elements (counting <use> instances): refusing it"));
   if (depth > options_.max_depth)
     fail(el, str_cat("elements (with <use> expansion) are nested deeper than ", options_.max_depth, " levels"));
-  const std::string name = local_name(el);
+  const std::string name = svg_element_name(el);
   if (name.empty()) return;  // foreign namespace (editor metadata)
   static const std::initializer_list<const char*> kNeverRendered = {
       "defs", "symbol", "title", "desc", "metadata", "style", "script", "linearGradient", "radialGradient",
@@ -347,7 +333,7 @@ void SceneBuilder::render_viewport(const pugi::xml_node& el, const pugi::xml_nod
                                    int depth) {
   Frame f = frame;
   const double fs = frame.style.font_size;
-  const bool symbol = local_name(el) == "symbol";
+  const bool symbol = svg_element_name(el) == "symbol";
   double x = symbol ? 0 : length_attr(el, "x", 0, frame.vp_w, fs);
   double y = symbol ? 0 : length_attr(el, "y", 0, frame.vp_h, fs);
   bool use_w = false, use_h = false;
@@ -456,7 +442,7 @@ bool SceneBuilder::use_is_cyclic(const pugi::xml_node& use) {
     // Iterative walk over the target's subtree.
     pugi::xml_node n = target;
     while (n && !cyclic) {
-      if (n.type() == pugi::node_element && local_name(n) == "use" && use_is_cyclic(n)) cyclic = true;
+      if (n.type() == pugi::node_element && svg_element_name(n) == "use" && use_is_cyclic(n)) cyclic = true;
       if (n.first_child() && n.type() == pugi::node_element) {
         n = n.first_child();
         continue;
@@ -505,7 +491,7 @@ void SceneBuilder::render_use(const pugi::xml_node& el, const Frame& frame, int 
   f.has_context = true;
   use_stack_.push_back(el);
   push_group(el, frame.style);
-  const std::string tname = local_name(target);
+  const std::string tname = svg_element_name(target);
   if (tname == "symbol") {
     Frame sf = f;
     sf.style = compute_style(f.style, target, sheet_, warnings_);

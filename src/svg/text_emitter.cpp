@@ -17,17 +17,11 @@
 #include "svg/fonts.h"
 #include "svg/number_lexer.h"
 #include "svg/scene_builder.h"
+#include "svg/xml_names.h"
 
 namespace aniclipart::svg::detail {
 
 namespace {
-
-std::string text_local(const pugi::xml_node& n) {
-  const char* name = n.name();
-  if (std::strncmp(name, "svg:", 4) == 0) return name + 4;
-  if (std::strchr(name, ':')) return "";
-  return name;
-}
 
 // Length of the UTF-8 sequence starting with byte c (1 for invalid bytes).
 size_t utf8_length(unsigned char c) {
@@ -96,7 +90,7 @@ void SceneBuilder::collect_text(const pugi::xml_node& el, const Frame& f, bool p
         t.chars.push_back(std::move(tc));
       }
     } else if (c.type() == pugi::node_element) {
-      const std::string name = text_local(c);
+      const std::string name = svg_element_name(c);
       if (name == "tspan" || name == "a") {
         Frame cf = f;
         cf.style = compute_style(f.style, c, sheet_, warnings_);
