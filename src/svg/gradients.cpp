@@ -15,12 +15,6 @@ namespace aniclipart::svg::detail {
 
 namespace {
 
-std::string_view local(const pugi::xml_node& n) {
-  std::string_view s(n.name());
-  if (s.compare(0, 4, "svg:") == 0) s.remove_prefix(4);
-  return s;
-}
-
 // The href chain starting at `el`, cycle-safe.
 std::vector<pugi::xml_node> chain_of(const pugi::xml_node& el, const IdMap& ids, Warnings& warnings) {
   std::vector<pugi::xml_node> chain{el};
@@ -40,9 +34,9 @@ std::vector<pugi::xml_node> chain_of(const pugi::xml_node& el, const IdMap& ids,
 
 // First value of attribute `name` along the chain; `same_type` restricts to elements of el's type.
 const char* lookup(const std::vector<pugi::xml_node>& chain, const char* name, bool same_type) {
-  const std::string_view type = local(chain[0]);
+  const std::string type = svg_element_name(chain[0]);
   for (const auto& n : chain) {
-    if (same_type && local(n) != type) continue;
+    if (same_type && svg_element_name(n) != type) continue;
     if (const auto a = n.attribute(name)) return a.value();
   }
   return nullptr;
@@ -51,7 +45,7 @@ const char* lookup(const std::vector<pugi::xml_node>& chain, const char* name, b
 }  // namespace
 
 bool is_gradient_element(const pugi::xml_node& el) {
-  const std::string_view n = local(el);
+  const std::string n = svg_element_name(el);
   return n == "linearGradient" || n == "radialGradient";
 }
 
@@ -60,7 +54,7 @@ GradientOutcome resolve_gradient(const pugi::xml_node& el, const Box& bbox, cons
                                  Gradient& out, Rgba& solid) {
   const std::vector<pugi::xml_node> chain = chain_of(el, ids, warnings);
   Gradient g;
-  g.type = local(el) == "radialGradient" ? Gradient::Type::Radial : Gradient::Type::Linear;
+  g.type = svg_element_name(el) == "radialGradient" ? Gradient::Type::Radial : Gradient::Type::Linear;
   g.id = el.attribute("aniclipart:id") ? el.attribute("aniclipart:id").value() : el.attribute("id").value();
 
   const char* units = lookup(chain, "gradientUnits", false);
@@ -78,7 +72,7 @@ GradientOutcome resolve_gradient(const pugi::xml_node& el, const Box& bbox, cons
   pugi::xml_node stops_owner;
   for (const auto& n : chain) {
     for (pugi::xml_node c = n.first_child(); c; c = c.next_sibling())
-      if (c.type() == pugi::node_element && local(c) == "stop") {
+      if (c.type() == pugi::node_element && svg_element_name(c) == "stop") {
         stops_owner = n;
         break;
       }
@@ -92,7 +86,7 @@ GradientOutcome resolve_gradient(const pugi::xml_node& el, const Box& bbox, cons
   for (auto it = lineage.rbegin(); it != lineage.rend(); ++it) owner_style = compute_style(owner_style, *it, sheet, warnings);
   double last = 0;
   for (pugi::xml_node c = stops_owner.first_child(); c; c = c.next_sibling()) {
-    if (c.type() != pugi::node_element || local(c) != "stop") continue;
+    if (c.type() != pugi::node_element || svg_element_name(c) != "stop") continue;
     const ComputedStyle st = compute_style(owner_style, c, sheet, warnings);
     GradientStop s;
     double off = 0;

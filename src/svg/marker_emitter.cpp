@@ -4,7 +4,6 @@
 // width (markerUnits) and the viewBox, clipped to the marker viewport unless overflow is visible.
 // Context paints (context-fill, context-stroke) inside the marker take the shape's paints.
 #include <cmath>
-#include <cstring>
 
 #include "aniclipart/svg/document_size.h"
 #include "aniclipart/svg/geometry.h"

@@ -7,7 +7,6 @@
 // removed again.
 #include <algorithm>
 #include <cmath>
-#include <cstring>
 
 #include "aniclipart/core/error.h"
 #include "aniclipart/svg/geometry.h"

@@ -6,7 +6,6 @@
 // opacity is the fill-/stroke-opacity. The tiles are ordinary paths: they move with the mesh.
 #include <algorithm>
 #include <cmath>
-#include <cstring>
 
 #include "aniclipart/core/error.h"
 #include "aniclipart/svg/document_size.h"

@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
-#include <cstring>
 
 #include "aniclipart/core/error.h"
 #include "aniclipart/svg/document_size.h"

@@ -113,6 +113,14 @@ bool parse_simple_paint(std::string_view t, PaintSpec::Kind& kind, Rgba& color) 
   return true;
 }
 
+// fill-rule and clip-rule: nonzero or evenodd.
+bool parse_fill_rule(const std::string& v, FillRule& out) {
+  if (v == "nonzero") out = FillRule::NonZero;
+  else if (v == "evenodd") out = FillRule::EvenOdd;
+  else return false;
+  return true;
+}
+
 // paint-order: normal, or up to three distinct keywords of fill, stroke, markers; the missing
 // ones follow in their normal order.
 bool parse_paint_order(const std::string& v, std::array<PaintPart, 3>& out) {
@@ -262,11 +270,7 @@ ComputedStyle compute_style(const ComputedStyle& parent, const pugi::xml_node& e
       case kStrokeOpacity: ok = parse_opacity(v, s.stroke_opacity); break;
       case kOpacity: ok = parse_opacity(v, s.opacity); break;
       case kStopOpacity: ok = parse_opacity(v, s.stop_opacity); break;
-      case kFillRule:
-        if (v == "nonzero") s.fill_rule = FillRule::NonZero;
-        else if (v == "evenodd") s.fill_rule = FillRule::EvenOdd;
-        else ok = false;
-        break;
+      case kFillRule: ok = parse_fill_rule(v, s.fill_rule); break;
       case kStrokeWidth:
         ok = parse_nonneg_length(v, s.stroke_width);
         if (!ok && v.find_first_not_of(" \t\r\n") != std::string::npos && trim(v)[0] == '-') {
@@ -322,11 +326,7 @@ ComputedStyle compute_style(const ComputedStyle& parent, const pugi::xml_node& e
       case kFilter: s.filter = v == "none" ? "" : v; break;
       case kMask: s.mask = v == "none" ? "" : v; break;
       case kClipPath: s.clip_path = v == "none" ? "" : v; break;
-      case kClipRule:
-        if (v == "nonzero") s.clip_rule = FillRule::NonZero;
-        else if (v == "evenodd") s.clip_rule = FillRule::EvenOdd;
-        else ok = false;
-        break;
+      case kClipRule: ok = parse_fill_rule(v, s.clip_rule); break;
       case kMaskType:
         if (v == "alpha") s.mask_type_alpha = true;
         else if (v == "luminance") s.mask_type_alpha = false;
