@@ -57,6 +57,12 @@ if(NOT ANICLIPART_TORCH_ONLY)
   find_package(nlohmann_json 3 REQUIRED)
   find_package(CLI11 CONFIG REQUIRED)
   find_package(PNG REQUIRED)
+  find_package(ZLIB REQUIRED)
+  # Pictures inside SVG <image> (module imageio): JPEG, GIF and WebP decoders (giflib and libwebp
+  # also encode the animations of module video).
+  pkg_check_modules(ANICLIPART_GIF REQUIRED IMPORTED_TARGET libgif)
+  pkg_check_modules(ANICLIPART_JPEG REQUIRED IMPORTED_TARGET libjpeg)
+  pkg_check_modules(ANICLIPART_WEBP_DECODE REQUIRED IMPORTED_TARGET libwebp)
   # <text> to outlines (module svg): fontconfig picks the font, HarfBuzz shapes, FreeType outlines.
   pkg_check_modules(ANICLIPART_FONTS REQUIRED IMPORTED_TARGET freetype2 harfbuzz fontconfig)
   # Vector animation outputs (module vector_anim): libzip writes .lottie (dotLottie) archives;
@@ -65,7 +71,6 @@ if(NOT ANICLIPART_TORCH_ONLY)
   pkg_check_modules(ANICLIPART_RLOTTIE REQUIRED IMPORTED_TARGET rlottie)
   # Raster animation outputs (module video): giflib, libwebp with its mux/demux parts (animated
   # WebP), FFmpeg's libav* (H.264 through libx264, decoding for probe_video).
-  pkg_check_modules(ANICLIPART_GIF REQUIRED IMPORTED_TARGET libgif)
   pkg_check_modules(ANICLIPART_WEBP REQUIRED IMPORTED_TARGET libwebp libwebpmux libwebpdemux)
   pkg_check_modules(ANICLIPART_LIBAV REQUIRED IMPORTED_TARGET libavformat libavcodec libswscale libavutil)
 endif()

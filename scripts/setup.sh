@@ -8,7 +8,7 @@ here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 packages=(
   build-essential cmake ninja-build ccache pkg-config git
   libtorch-dev libopenblas0-pthread
-  libpugixml-dev nlohmann-json3-dev libcli11-dev libpng-dev zlib1g-dev
+  libpugixml-dev nlohmann-json3-dev libcli11-dev libpng-dev libjpeg62-turbo-dev zlib1g-dev
   libfreetype-dev libharfbuzz-dev libfontconfig-dev fonts-dejavu-core fonts-noto-core
   libeigen3-dev libcgal-dev libgmp-dev libmpfr-dev libopencv-dev
   libgif-dev libwebp-dev libavcodec-dev libavformat-dev libavutil-dev libswscale-dev

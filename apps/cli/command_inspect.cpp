@@ -37,6 +37,11 @@ std::string describe(const svg::Paint& p) {
       if (!p.gradient.id.empty()) os << " #" << p.gradient.id;
       os << " (" << p.gradient.stops.size() << " stops)";
       break;
+    case svg::Paint::Kind::Image:
+      os << "picture";
+      if (!p.image.id.empty()) os << " #" << p.image.id;
+      if (p.image.picture) os << " (" << p.image.picture->width << " x " << p.image.picture->height << " px)";
+      break;
   }
   if (p.kind != svg::Paint::Kind::None && p.opacity < 1) os << " opacity " << p.opacity;
   return os.str();
@@ -58,6 +63,16 @@ nlohmann::json paint_json(const svg::Paint& p) {
       j["stops"] = nlohmann::json::array();
       for (const auto& s : g.stops) j["stops"].push_back({{"offset", s.offset}, {"color", hex_color(s.color)}});
       j["spread"] = g.spread == svg::Spread::Pad ? "pad" : g.spread == svg::Spread::Reflect ? "reflect" : "repeat";
+      break;
+    }
+    case svg::Paint::Kind::Image: {
+      const svg::Affine& m = p.image.to_canvas;
+      j["kind"] = "picture";
+      j["id"] = p.image.id;
+      j["width"] = p.image.picture ? p.image.picture->width : 0;
+      j["height"] = p.image.picture ? p.image.picture->height : 0;
+      j["to_canvas"] = {m.a, m.b, m.c, m.d, m.e, m.f};
+      j["smooth"] = p.image.smooth;
       break;
     }
   }

@@ -17,7 +17,10 @@ namespace {
 
 py::dict paint_dict(const svg::Paint& p) {
   py::dict d;
-  d["kind"] = p.kind == svg::Paint::Kind::None ? "none" : p.kind == svg::Paint::Kind::Solid ? "solid" : "gradient";
+  d["kind"] = p.kind == svg::Paint::Kind::None    ? "none"
+              : p.kind == svg::Paint::Kind::Solid ? "solid"
+              : p.kind == svg::Paint::Kind::Image ? "picture"
+                                                  : "gradient";
   d["color"] = py::make_tuple(p.color.r, p.color.g, p.color.b, p.color.a);
   d["opacity"] = p.opacity;
   if (p.kind == svg::Paint::Kind::Gradient) {
@@ -36,6 +39,12 @@ py::dict paint_dict(const svg::Paint& p) {
     }
     d["offsets"] = offsets;
     d["stop_colors"] = colors;
+  }
+  if (p.kind == svg::Paint::Kind::Image && p.image.picture) {
+    const svg::Affine& m = p.image.to_canvas;
+    d["id"] = p.image.id;
+    d["size"] = py::make_tuple(p.image.picture->width, p.image.picture->height);
+    d["to_canvas"] = py::make_tuple(m.a, m.b, m.c, m.d, m.e, m.f);
   }
   return d;
 }

@@ -3,6 +3,8 @@
 
 #include <ATen/ATen.h>
 
+#include <cmath>
+
 #include "aniclipart/core/error.h"
 
 namespace aniclipart::deform {
@@ -27,8 +29,29 @@ svg::Affine fit_similarity(const std::vector<svg::Vec2>& from, const double* to)
   return {c, s, -s, c, tx - (c * fx - s * fy), ty - (s * fx + c * fy)};
 }
 
-void move_gradient(svg::Paint& paint, const svg::Affine& motion) {
-  if (paint.kind == svg::Paint::Kind::Gradient) paint.gradient.to_canvas = motion * paint.gradient.to_canvas;
+// The least-squares affine map taking `from` to `to` (the similarity when the points are collinear).
+svg::Affine fit_affine(const std::vector<svg::Vec2>& from, const double* to) {
+  const size_t n = from.size();
+  if (n < 3) return fit_similarity(from, to);
+  double fx = 0, fy = 0, tx = 0, ty = 0;
+  for (size_t i = 0; i < n; ++i) fx += from[i].x, fy += from[i].y, tx += to[2 * i], ty += to[2 * i + 1];
+  fx /= n, fy /= n, tx /= n, ty /= n;
+  double sxx = 0, sxy = 0, syy = 0, ux = 0, uy = 0, vx = 0, vy = 0;
+  for (size_t i = 0; i < n; ++i) {
+    const double x = from[i].x - fx, y = from[i].y - fy, u = to[2 * i] - tx, v = to[2 * i + 1] - ty;
+    sxx += x * x, sxy += x * y, syy += y * y, ux += u * x, uy += u * y, vx += v * x, vy += v * y;
+  }
+  const double det = sxx * syy - sxy * sxy;
+  if (!(std::fabs(det) > 1e-12 * (sxx * syy + 1e-300))) return fit_similarity(from, to);
+  // [a c; b d] = [ux uy; vx vy] · inverse([sxx sxy; sxy syy])
+  const double i00 = syy / det, i01 = -sxy / det, i11 = sxx / det;
+  const double a = ux * i00 + uy * i01, c = ux * i01 + uy * i11, b = vx * i00 + vy * i01, d = vx * i01 + vy * i11;
+  return {a, b, c, d, tx - (a * fx + c * fy), ty - (b * fx + d * fy)};
+}
+
+void move_paint(svg::Paint& paint, const svg::Affine& similarity, const svg::Affine& affine) {
+  if (paint.kind == svg::Paint::Kind::Gradient) paint.gradient.to_canvas = similarity * paint.gradient.to_canvas;
+  if (paint.kind == svg::Paint::Kind::Image) paint.image.to_canvas = affine * paint.image.to_canvas;
 }
 
 }  // namespace
@@ -53,14 +76,15 @@ std::vector<svg::Scene> warp_scene(const svg::Scene& scene, const at::Tensor& po
     svg::Scene s = scene;
     const double* q = p + f * np * 2;
     for (auto& path : s.paths) {
-      const bool gradient =
-          path.fill.kind == svg::Paint::Kind::Gradient || path.stroke.kind == svg::Paint::Kind::Gradient;
-      if (gradient) {
+      auto sampled = [](const svg::Paint& p) {
+        return p.kind == svg::Paint::Kind::Gradient || p.kind == svg::Paint::Kind::Image;
+      };
+      if (sampled(path.fill) || sampled(path.stroke)) {
         std::vector<svg::Vec2> rest;
         for (const auto& c : path.contours) rest.insert(rest.end(), c.points.begin(), c.points.end());
-        const svg::Affine motion = fit_similarity(rest, q);
-        move_gradient(path.fill, motion);
-        move_gradient(path.stroke, motion);
+        const svg::Affine similarity = fit_similarity(rest, q), affine = fit_affine(rest, q);
+        move_paint(path.fill, similarity, affine);
+        move_paint(path.stroke, similarity, affine);
       }
       for (auto& c : path.contours)
         for (auto& v : c.points) {

@@ -93,6 +93,7 @@ HostBatch<T> pack_batch(const RasterLayout& layout, const std::vector<std::vecto
       p.stop_first = static_cast<int>(h.stop_offsets.size());
       h.stop_offsets.insert(h.stop_offsets.end(), s.offsets.begin(), s.offsets.end());
       h.stop_colors.insert(h.stop_colors.end(), s.colors.begin(), s.colors.end());
+      h.stop_offsets.resize(h.stop_colors.size() / 4, 0.f);  // a picture's texels have no offsets
     }
     h.paints.push_back(p);
   }

@@ -64,8 +64,9 @@ RasterLayout make_layout(const svg::Scene& scene, const RenderOptions& o) {
       s.fill_rule = p.fill_rule;
       const svg::Paint& paint = is_stroke ? p.stroke : p.fill;
       s.paint = paint;
-      s.gradient = paint.kind == svg::Paint::Kind::Gradient;
-      if (s.gradient) s.paint.gradient.to_canvas = o.view * paint.gradient.to_canvas;
+      s.gradient = paint.kind == svg::Paint::Kind::Gradient || paint.kind == svg::Paint::Kind::Image;
+      if (paint.kind == svg::Paint::Kind::Gradient) s.paint.gradient.to_canvas = o.view * paint.gradient.to_canvas;
+      if (paint.kind == svg::Paint::Kind::Image) s.paint.image.to_canvas = o.view * paint.image.to_canvas;
       if (is_stroke) {
         s.stroke_style = p.stroke_style;
         s.stroke_style.width *= scale;

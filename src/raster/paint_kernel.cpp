@@ -1,5 +1,6 @@
 #include "paint_kernel.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "aniclipart/svg/scene.h"
@@ -24,6 +25,49 @@ int spread_of(svg::Spread s) {
   return PaintParams::Pad;
 }
 
+// A picture's premultiplied float texels, box-reduced by `k` (≥ 1) in each direction.
+void picture_texels(const svg::Picture& pic, int k, std::vector<float>& out, int& w, int& h) {
+  w = (pic.width + k - 1) / k, h = (pic.height + k - 1) / k;
+  out.assign(static_cast<size_t>(w) * h * 4, 0.f);
+  for (int j = 0; j < h; ++j)
+    for (int i = 0; i < w; ++i) {
+      double acc[4] = {0, 0, 0, 0};
+      int n = 0;
+      for (int y = j * k; y < std::min(pic.height, (j + 1) * k); ++y)
+        for (int x = i * k; x < std::min(pic.width, (i + 1) * k); ++x, ++n) {
+          const uint8_t* t = pic.rgba.data() + (static_cast<size_t>(y) * pic.width + x) * 4;
+          const double a = t[3] / 255.0;
+          acc[0] += t[0] / 255.0 * a, acc[1] += t[1] / 255.0 * a, acc[2] += t[2] / 255.0 * a, acc[3] += a;
+        }
+      float* o = out.data() + (static_cast<size_t>(j) * w + i) * 4;
+      for (int c = 0; c < 4; ++c) o[c] = static_cast<float>(acc[c] / n);
+    }
+}
+
+void prepare_image(const svg::ImagePaint& im, const svg::Affine& view, PaintSampler& s) {
+  PaintParams& p = s.params;
+  const svg::Affine to_out = view * im.to_canvas;
+  p.kind = PaintParams::Last;  // transparent unless the picture is usable
+  if (!im.picture || im.picture->width <= 0 || im.picture->height <= 0 ||
+      im.picture->rgba.size() != static_cast<size_t>(im.picture->width) * im.picture->height * 4 ||
+      !(std::fabs(to_out.det()) > 1e-300))
+    return;
+  // Output pixels per texel along the picture's shorter footprint axis.
+  const double sx = std::hypot(to_out.a, to_out.b), sy = std::hypot(to_out.c, to_out.d);
+  const double per_texel = std::min(sx, sy);
+  int k = 1;
+  if (im.smooth && per_texel < 0.5) k = static_cast<int>(std::min(1.0 / per_texel, 1e6));
+  k = std::max(1, std::min(k, std::max(im.picture->width, im.picture->height)));
+  picture_texels(*im.picture, k, s.colors, p.tex_w, p.tex_h);
+  const svg::Affine inv = (svg::Affine::scale(1.0 / k, 1.0 / k) * to_out.inverse());
+  const double m[6] = {inv.a, inv.b, inv.c, inv.d, inv.e, inv.f};
+  for (int i = 0; i < 6; ++i) p.inv[i] = m[i];
+  p.kind = PaintParams::Image;
+  p.smooth = im.smooth ? 1 : 0;
+  p.stop_first = 0;
+  p.stop_count = 0;
+}
+
 }  // namespace
 
 PaintSampler make_paint_sampler(const svg::Paint& paint, const svg::Affine& view) {
@@ -32,6 +76,10 @@ PaintSampler make_paint_sampler(const svg::Paint& paint, const svg::Affine& view
   p.opacity = paint.opacity;
   if (paint.kind == svg::Paint::Kind::Solid) {
     premultiply(paint.color, paint.opacity, p.solid);
+    return s;
+  }
+  if (paint.kind == svg::Paint::Kind::Image) {
+    prepare_image(paint.image, view, s);
     return s;
   }
   const svg::Gradient& g = paint.gradient;

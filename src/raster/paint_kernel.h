@@ -1,5 +1,6 @@
-// Paint sampling at a pixel centre: solid colours and linear/radial gradients with pad, reflect and
-// repeat spreads. Colours are interpolated in straight sRGB between stops and returned premultiplied.
+// Paint sampling at a pixel centre: solid colours, linear/radial gradients with pad, reflect and
+// repeat spreads, and pictures (SVG <image>). Gradient colours are interpolated in straight sRGB
+// between stops and returned premultiplied; pictures are sampled bilinearly in premultiplied alpha.
 // Also the two compositing steps (paint over, close a group) the CPU and device kernels share.
 //
 // PaintParams + sample_paint are framework-free plain data and math, shared by the CPU kernels and
@@ -21,18 +22,49 @@ namespace aniclipart::raster {
 
 /// One prepared paint, in output pixels. Plain data: copyable to a device as is.
 struct PaintParams {
-  enum Kind : int { Solid = 0, Linear = 1, Radial = 2, Last = 3 };
+  enum Kind : int { Solid = 0, Linear = 1, Radial = 2, Last = 3, Image = 4 };
   enum Spread : int { Pad = 0, Reflect = 1, Repeat = 2 };
   int kind = Solid;
   int spread = Pad;
   float solid[4] = {0, 0, 0, 0};  ///< premultiplied, Solid and Last (degenerate gradients)
-  double inv[6] = {1, 0, 0, 1, 0, 0};  ///< output pixels → gradient space (SVG a b c d e f)
+  double inv[6] = {1, 0, 0, 1, 0, 0};  ///< output pixels → gradient space / texel space (SVG a b c d e f)
   double p0x = 0, p0y = 0, dx = 0, dy = 0;  ///< linear: start and (end − start) / |end − start|²
   double fx = 0, fy = 0, cdx = 0, cdy = 0;  ///< radial: focal point and (centre − focal)
   double fr = 0, dr = 0, a = 0;            ///< radial: focal radius, r − fr, |cd|² − dr²
-  int stop_first = 0, stop_count = 0;      ///< the paint's stops in the stop table
+  int stop_first = 0, stop_count = 0;      ///< the paint's stops in the stop table (Image: its texels
+                                           ///< in the colour table, premultiplied, row-major)
+  int tex_w = 0, tex_h = 0;                ///< Image: texels per row and rows
+  int smooth = 1;                          ///< Image: 1 bilinear, 0 nearest texel
   float opacity = 1;                        ///< multiplies alpha
 };
+
+/// A picture's premultiplied colour at texel-space point (u, v) (texel (i, j) centred at
+/// (i + ½, j + ½)), bilinear or nearest, the edge texels extended outwards.
+ANICLIPART_HD inline void sample_texels(const float* texels, int w, int h, bool smooth, double u, double v,
+                                        float out[4]) {
+  auto clampi = [](int i, int n) { return i < 0 ? 0 : (i >= n ? n - 1 : i); };
+  if (!smooth) {
+    const double fu = std::floor(u), fv = std::floor(v);
+    const int i = clampi(fu < -1e9 ? -1 : (fu > 1e9 ? w : static_cast<int>(fu)), w);
+    const int j = clampi(fv < -1e9 ? -1 : (fv > 1e9 ? h : static_cast<int>(fv)), h);
+    const float* t = texels + 4 * (static_cast<long long>(j) * w + i);
+    for (int c = 0; c < 4; ++c) out[c] = t[c];
+    return;
+  }
+  double x = u - 0.5, y = v - 0.5;
+  x = x < -1 ? -1 : (x > w ? w : x);
+  y = y < -1 ? -1 : (y > h ? h : y);
+  const double x0 = std::floor(x), y0 = std::floor(y);
+  const float ax = static_cast<float>(x - x0), ay = static_cast<float>(y - y0);
+  const int i0 = clampi(static_cast<int>(x0), w), i1 = clampi(static_cast<int>(x0) + 1, w);
+  const int j0 = clampi(static_cast<int>(y0), h), j1 = clampi(static_cast<int>(y0) + 1, h);
+  const float* t00 = texels + 4 * (static_cast<long long>(j0) * w + i0);
+  const float* t10 = texels + 4 * (static_cast<long long>(j0) * w + i1);
+  const float* t01 = texels + 4 * (static_cast<long long>(j1) * w + i0);
+  const float* t11 = texels + 4 * (static_cast<long long>(j1) * w + i1);
+  for (int c = 0; c < 4; ++c)
+    out[c] = (t00[c] * (1 - ax) + t10[c] * ax) * (1 - ay) + (t01[c] * (1 - ax) + t11[c] * ax) * ay;
+}
 
 /// Premultiplied RGBA of `p` at output pixel coordinates (px, py) (pixel centres are at +0.5).
 /// offsets: the stop table's offsets, colors: its straight RGBA (4 per stop); `p` reads
@@ -44,6 +76,11 @@ ANICLIPART_HD inline void sample_paint(const PaintParams& p, const float* offset
     return;
   }
   const double qx = p.inv[0] * px + p.inv[2] * py + p.inv[4], qy = p.inv[1] * px + p.inv[3] * py + p.inv[5];
+  if (p.kind == PaintParams::Image) {
+    sample_texels(colors + 4 * static_cast<long long>(p.stop_first), p.tex_w, p.tex_h, p.smooth != 0, qx, qy, out);
+    for (int i = 0; i < 4; ++i) out[i] *= p.opacity;
+    return;
+  }
   double t;
   if (p.kind == PaintParams::Linear) {
     t = (qx - p.p0x) * p.dx + (qy - p.p0y) * p.dy;
@@ -107,8 +144,8 @@ ANICLIPART_HD inline void sample_paint(const PaintParams& p, const float* offset
 }
 
 /// Premultiplied colour k of a layer at pixel (x, y) from its colour parameters c (straight RGBA,
-/// alpha including opacities): c premultiplied for a solid layer; for a gradient layer (`gradient`
-/// non-null, opacity 1) the gradient times c_α, with q receiving the gradient colour itself.
+/// alpha including opacities): c premultiplied for a solid layer; for a gradient or picture layer
+/// (`gradient` non-null, opacity 1) the paint times c_α, with q receiving the paint colour itself.
 template <typename T>
 ANICLIPART_HD inline void layer_paint(const T* c, const PaintParams* gradient, const float* offsets,
                                       const float* colors, int x, int y, T k[4], T q[4]) {
@@ -179,7 +216,9 @@ struct PaintSampler {
   }
 };
 
-/// Prepares `paint` (which must be visible) for output space reached by `view`.
+/// Prepares `paint` (which must be visible) for output space reached by `view`. A picture drawn
+/// at less than half a texel per output pixel is first reduced by an integer box filter (so that
+/// sampling does not alias and the table stays near the output's size).
 PaintSampler make_paint_sampler(const svg::Paint& paint, const svg::Affine& view);
 
 }  // namespace aniclipart::raster

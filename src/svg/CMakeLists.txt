@@ -21,9 +21,10 @@ aniclipart_add_module(svg
     marker_emitter.cpp
     fonts.cpp
     text_emitter.cpp
+    image_emitter.cpp
     read_svg.cpp
     normalize.cpp
     write_svg.cpp
     scene_compare.cpp
   PUBLIC_DEPS aniclipart::core
-  PRIVATE_DEPS pugixml::pugixml PkgConfig::ANICLIPART_FONTS)
+  PRIVATE_DEPS aniclipart::imageio pugixml::pugixml PkgConfig::ANICLIPART_FONTS)

@@ -14,6 +14,7 @@ constexpr size_t kMaxPoints = 50000000;
 
 void transform_paint(Paint& p, const Affine& t) {
   if (p.kind == Paint::Kind::Gradient) p.gradient.to_canvas = t * p.gradient.to_canvas;
+  if (p.kind == Paint::Kind::Image) p.image.to_canvas = t * p.image.to_canvas;
 }
 
 }  // namespace

@@ -11,6 +11,7 @@
 
 #include "aniclipart/core/atomic_file.h"
 #include "aniclipart/core/error.h"
+#include "aniclipart/imageio/decode_image.h"
 #include "svg/scene_builder.h"
 
 namespace aniclipart::svg {
@@ -105,14 +106,19 @@ Scene read_svg_string(const std::string& source, const std::string& name_for_err
 }
 
 Scene read_svg_file(const std::string& path, const ReadOptions& options) {
-  const std::string text = core::read_file(path);
+  std::string text = core::read_file(path);
   if (text.empty()) throw input_error(path, "the file is empty, not an SVG document");
   if (text.size() >= 2 && static_cast<unsigned char>(text[0]) == 0x1f && static_cast<unsigned char>(text[1]) == 0x8b)
-    throw input_error(path, "gzip-compressed SVG (.svgz) is not supported: decompress it first");
+    text = imageio::gunzip(text, path, size_t(256) << 20);  // .svgz
   if (text.compare(0, 8, "\x89PNG\r\n\x1a\n") == 0)
     throw input_error(path, "this is a PNG image, not an SVG document (rig and animate take PNG clipart; this "
                             "command needs vector paths)");
-  return read_svg_string(text, path, options);
+  ReadOptions o = options;
+  if (o.resource_dir.empty()) {
+    const size_t slash = path.find_last_of('/');
+    if (slash != std::string::npos) o.resource_dir = path.substr(0, slash + 1);
+  }
+  return read_svg_string(text, path, o);
 }
 
 }  // namespace aniclipart::svg

@@ -279,8 +279,16 @@ void SceneBuilder::render_element(const pugi::xml_node& el, const Frame& parent,
     with_masks(el, f, [&] { render_text(el, f); });
     return;
   }
+  if (name == "image") {
+    warn_unsupported_properties(el, f.style);
+    f.ctm = parent.ctm * element_transform(f.style, parent.vp_w, parent.vp_h);
+    f.vp_w = parent.vp_w;
+    f.vp_h = parent.vp_h;
+    with_masks(el, f, [&] { render_image(el, f); });
+    return;
+  }
   if (!container && !shape) {
-    if (is_one_of(name, {"image", "foreignObject", "video", "audio", "iframe", "canvas", "flowRoot",
+    if (is_one_of(name, {"foreignObject", "video", "audio", "iframe", "canvas", "flowRoot",
                          "textArea", "mesh", "meshgradient", "hatch"}))
       warnings_.add("<" + name + "> elements not rendered");
     else

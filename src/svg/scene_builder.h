@@ -81,6 +81,10 @@ class SceneBuilder {
   };
   void render_text(const pugi::xml_node& el, const Frame& f);
   void collect_text(const pugi::xml_node& el, const Frame& f, bool preserve, TextLayout& t, int depth);
+  // Images (image_emitter.cpp).
+  bool image_bytes(const std::string& href, std::string& bytes, std::string& file);
+  void render_image(const pugi::xml_node& el, const Frame& f);
+  void embed_scene(const Scene& sub, const Affine& t);
   // Markers (marker_emitter.cpp).
   bool has_markers(const std::string& name, const ComputedStyle& style) const;
   void render_markers(const std::vector<Contour>& contours, const Frame& f);

@@ -96,10 +96,10 @@ Paint SceneBuilder::resolve_paint(const PaintSpec& spec, double opacity, const s
                                   const Frame& f) {
   if (spec.kind == PaintSpec::Kind::ContextFill || spec.kind == PaintSpec::Kind::ContextStroke) {
     // SVG 2 context paints: the fill / stroke of the element a marker is drawn on, or of the <use>.
-    if (!f.has_context) return Paint{Paint::Kind::None};
+    if (!f.has_context) return Paint{};
     PaintSpec resolved = spec.kind == PaintSpec::Kind::ContextFill ? f.context_fill : f.context_stroke;
     if (resolved.kind == PaintSpec::Kind::ContextFill || resolved.kind == PaintSpec::Kind::ContextStroke)
-      return Paint{Paint::Kind::None};
+      return Paint{};
     return resolve_paint(resolved, opacity, user, f);
   }
   Paint p;

@@ -17,7 +17,7 @@ enum Prop {
   kStrokeMiterlimit, kStrokeDasharray, kStrokeDashoffset, kOpacity, kColor, kDisplay, kVisibility,
   kStopColor, kStopOpacity, kFontSize, kFilter, kMask, kClipPath, kMarker, kMarkerStart, kMarkerMid,
   kMarkerEnd, kPaintOrder, kClipRule, kMaskType, kOverflow, kTransform, kTransformOrigin, kFontFamily,
-  kFontWeight, kFontStyle, kTextAnchor, kLetterSpacing, kWordSpacing, kWritingMode, kPropCount
+  kFontWeight, kFontStyle, kTextAnchor, kLetterSpacing, kWordSpacing, kWritingMode, kImageRendering, kPropCount
 };
 
 const char* const kPropNames[kPropCount] = {
@@ -26,7 +26,7 @@ const char* const kPropNames[kPropCount] = {
     "display", "visibility", "stop-color", "stop-opacity", "font-size", "filter", "mask", "clip-path",
     "marker", "marker-start", "marker-mid", "marker-end", "paint-order", "clip-rule", "mask-type", "overflow", "transform",
     "transform-origin", "font-family", "font-weight", "font-style", "text-anchor", "letter-spacing", "word-spacing",
-    "writing-mode"};
+    "writing-mode", "image-rendering"};
 
 int prop_index(std::string_view name) {
   for (int i = 0; i < kPropCount; ++i)
@@ -378,6 +378,11 @@ ComputedStyle compute_style(const ComputedStyle& parent, const pugi::xml_node& e
       case kMarkerMid: s.marker_mid = v == "none" ? "" : v; break;
       case kMarkerEnd: s.marker_end = v == "none" ? "" : v; break;
       case kPaintOrder: ok = parse_paint_order(v, s.paint_order); break;
+      case kImageRendering:
+        if (v == "optimizeSpeed" || v == "pixelated" || v == "crisp-edges") s.image_smooth = false;
+        else if (v == "auto" || v == "optimizeQuality" || v == "smooth" || v == "high-quality") s.image_smooth = true;
+        else ok = false;
+        break;
       default: break;
     }
     if (!ok) warnings.add(std::string("invalid value for property '") + kPropNames[p] + "' ignored");

@@ -56,6 +56,7 @@ struct ComputedStyle {
   int text_anchor = 0;                            ///< 0 start, 1 middle, 2 end
   Length letter_spacing{0, Length::Unit::None}, word_spacing{0, Length::Unit::None};
   bool vertical_text = false;                     ///< writing-mode tb / vertical-*: not supported
+  bool image_smooth = true;                       ///< image-rendering: false for optimizeSpeed / pixelated
   // Not inherited.
   double opacity = 1;
   bool display = true;

@@ -1,5 +1,6 @@
 #include "aniclipart/svg/write_svg.h"
 
+#include "aniclipart/imageio/png.h"
 #include "aniclipart/svg/length.h"
 
 #include <charconv>
@@ -123,18 +124,79 @@ void write_gradient(std::string& o, const Gradient& g, const std::string& xml_id
   o += lin ? "</linearGradient>\n" : "</radialGradient>\n";
 }
 
-// Distinct gradients, each written once; identity is the written text itself.
+std::string base64(const std::string& bytes) {
+  static const char* const kAlphabet = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  std::string out;
+  out.reserve((bytes.size() + 2) / 3 * 4);
+  size_t i = 0;
+  for (; i + 2 < bytes.size(); i += 3) {
+    const unsigned v = (static_cast<unsigned char>(bytes[i]) << 16) | (static_cast<unsigned char>(bytes[i + 1]) << 8) |
+                       static_cast<unsigned char>(bytes[i + 2]);
+    for (int k = 18; k >= 0; k -= 6) out.push_back(kAlphabet[(v >> k) & 63]);
+  }
+  if (i < bytes.size()) {
+    const bool two = i + 1 < bytes.size();
+    const unsigned v = (static_cast<unsigned char>(bytes[i]) << 16) | (two ? static_cast<unsigned char>(bytes[i + 1]) << 8 : 0);
+    out.push_back(kAlphabet[(v >> 18) & 63]);
+    out.push_back(kAlphabet[(v >> 12) & 63]);
+    out.push_back(two ? kAlphabet[(v >> 6) & 63] : '=');
+    out.push_back('=');
+  }
+  return out;
+}
+
+// A picture paint as a one-tile userSpaceOnUse pattern holding the <image> (as PNG): the painted
+// path is the picture's (possibly deformed) rectangle, patternTransform its picture → canvas map.
+void write_image_pattern(std::string& o, const ImagePaint& im, const std::string& xml_id,
+                         const std::string& children, std::map<const Picture*, std::string>& png_cache) {
+  const Picture& pic = *im.picture;
+  std::string& data = png_cache[&pic];
+  if (data.empty()) {
+    imageio::ImageRgba8 img;
+    img.width = pic.width;
+    img.height = pic.height;
+    img.pixels = pic.rgba;
+    data = "data:image/png;base64," + base64(imageio::encode_png(img));
+  }
+  const Affine& m = im.to_canvas;
+  o += "<pattern id=\"" + xml_id + "\" aniclipart:id=\"" + escape(im.id) +
+       "\" patternUnits=\"userSpaceOnUse\" x=\"0\" y=\"0\" width=\"" + num(pic.width) + "\" height=\"" +
+       num(pic.height) + "\" patternTransform=\"matrix(" + num(m.a) + " " + num(m.b) + " " + num(m.c) + " " +
+       num(m.d) + " " + num(m.e) + " " + num(m.f) + ")\">\n";
+  o += "  <image width=\"" + num(pic.width) + "\" height=\"" + num(pic.height) + "\" preserveAspectRatio=\"none\"";
+  if (!im.smooth) o += " image-rendering=\"optimizeSpeed\"";
+  o += " href=\"" + data + "\"/>\n";
+  o += children;
+  o += "</pattern>\n";
+}
+
+// Distinct paint servers (gradients, picture patterns), each written once; identity is the
+// written text itself.
 struct GradientTable {
   std::map<std::string, size_t> index;
   std::vector<std::string> texts;  // with the placeholder id "@ID@"
-  size_t index_of(const Gradient& g, const std::string& children = {}) {
-    std::string t;
-    write_gradient(t, g, "@ID@", children);
+  std::vector<bool> image;         // texts[i] is a picture pattern
+  std::map<const Picture*, std::string> png_cache;
+  size_t add(std::string t, bool is_image) {
     auto it = index.find(t);
     if (it != index.end()) return it->second;
     index.emplace(t, texts.size());
     texts.push_back(std::move(t));
+    image.push_back(is_image);
     return texts.size() - 1;
+  }
+  size_t index_of(const Gradient& g, const std::string& children = {}) {
+    std::string t;
+    write_gradient(t, g, "@ID@", children);
+    return add(std::move(t), false);
+  }
+  size_t index_of(const ImagePaint& im, const std::string& children = {}) {
+    std::string t;
+    write_image_pattern(t, im, "@ID@", children, png_cache);
+    return add(std::move(t), true);
+  }
+  std::string id(size_t i, const std::string& prefix) const {
+    return image[i] ? prefix + "aniclipart-image-" + std::to_string(i) : gradient_id(i, prefix);
   }
 };
 
@@ -144,7 +206,10 @@ std::string paint_text(const Paint& p, GradientTable& table, const std::string& 
     case Paint::Kind::None: return "none";
     case Paint::Kind::Solid: return color_text(p.color);
     case Paint::Kind::Gradient:
-      return "url(#" + gradient_id(table.index_of(p.gradient, gradient_children), id_prefix) + ")";
+      return "url(#" + table.id(table.index_of(p.gradient, gradient_children), id_prefix) + ")";
+    case Paint::Kind::Image:
+      if (!p.image.picture || p.image.picture->width <= 0 || p.image.picture->height <= 0) return "none";
+      return "url(#" + table.id(table.index_of(p.image, gradient_children), id_prefix) + ")";
   }
   return "none";
 }
@@ -319,7 +384,7 @@ std::string write_svg(const Scene& scene, const SvgWriteHooks& hooks) {
     o += "<defs>\n";
     for (size_t i = 0; i < table.texts.size(); ++i) {
       std::string t = table.texts[i];
-      t.replace(t.find("@ID@"), 4, gradient_id(i, hooks.id_prefix));
+      t.replace(t.find("@ID@"), 4, table.id(i, hooks.id_prefix));
       o += t;
     }
     o += "</defs>\n";

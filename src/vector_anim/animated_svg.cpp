@@ -66,8 +66,14 @@ const svg::Gradient& gradient_of(const svg::Path& p, bool stroke) { return strok
 
 // The <animate>/<animateTransform> children of the gradient of path i's fill or stroke; "" when
 // its geometry is the same in every frame.
+std::string transform_animation(const VectorAnimation& a, size_t i, bool stroke, const Timing& tm, Interpolation mode,
+                                const char* attribute, const std::function<const svg::Affine&(const svg::Paint&)>& get);
+
 std::string gradient_animation(const VectorAnimation& a, size_t i, bool stroke, const Timing& tm, Interpolation mode) {
   const svg::Paint& p0 = stroke ? a.frames[0].paths[i].stroke : a.frames[0].paths[i].fill;
+  if (p0.kind == svg::Paint::Kind::Image)
+    return transform_animation(a, i, stroke, tm, mode, "patternTransform",
+                               [](const svg::Paint& p) -> const svg::Affine& { return p.image.to_canvas; });
   if (p0.kind != svg::Paint::Kind::Gradient) return {};
   const bool lin = p0.gradient.type == svg::Gradient::Type::Linear;
   using Getter = std::function<double(const svg::Gradient&)>;
@@ -93,16 +99,26 @@ std::string gradient_animation(const VectorAnimation& a, size_t i, bool stroke, 
     o += std::string("  <animate attributeName=\"") + name + "\" values=\"" + values_text(v, mode) + "\" keyTimes=\"" +
          tm.key_times + "\"" + tm.tail + "/>\n";
   }
+  return o + transform_animation(a, i, stroke, tm, mode, "gradientTransform",
+                                 [](const svg::Paint& p) -> const svg::Affine& { return p.gradient.to_canvas; });
+}
+
+// The <animateTransform>s of a paint server's transform attribute (gradientTransform,
+// patternTransform) over the frames; "" when it is the same in every frame.
+std::string transform_animation(const VectorAnimation& a, size_t i, bool stroke, const Timing& tm, Interpolation mode,
+                                const char* attribute, const std::function<const svg::Affine&(const svg::Paint&)>& get) {
+  auto paint_of = [&](const svg::Scene& s) -> const svg::Paint& { return stroke ? s.paths[i].stroke : s.paths[i].fill; };
+  std::string o;
   bool same = true;
   for (const svg::Scene& s : a.frames)
-    if (!(gradient_of(s.paths[i], stroke).to_canvas == p0.gradient.to_canvas)) same = false;
+    if (!(get(paint_of(s)) == get(paint_of(a.frames[0])))) same = false;
   if (same) return o;
   std::vector<detail::AffineParts> parts;
   for (size_t f = 0; f < a.frames.size(); ++f) {
-    const svg::Affine& m = gradient_of(a.frames[f].paths[i], stroke).to_canvas;
+    const svg::Affine& m = get(paint_of(a.frames[f]));
     if (!(std::abs(m.det()) > 0) || !std::isfinite(m.det()))
-      throw usage_error(str_cat("frame ", f, ", path ", i, ": singular ", stroke ? "stroke" : "fill",
-                                " gradient transform"));
+      throw usage_error(str_cat("frame ", f, ", path ", i, ": singular ", stroke ? "stroke" : "fill", " ",
+                                attribute));
     parts.push_back(detail::decompose(m));
   }
   // Unwrap the rotation so that linear interpolation turns the short way.
@@ -125,9 +141,9 @@ std::string gradient_animation(const VectorAnimation& a, size_t i, bool stroke, 
     while (back - parts.back().angle_deg < -180) back += 360;
     rot_text += ";" + num(back);
   }
-  const std::string head = "  <animateTransform attributeName=\"gradientTransform\" type=\"";
+  const std::string head = std::string("  <animateTransform attributeName=\"") + attribute + "\" type=\"";
   const std::string keys = "\" keyTimes=\"" + tm.key_times + "\"" + tm.tail;
-  // The first replaces the gradientTransform attribute; the others post-multiply (additive="sum").
+  // The first replaces the transform attribute; the others post-multiply (additive="sum").
   o += head + "translate\" values=\"" + values_text(tr, mode) + keys + "/>\n";
   o += head + "rotate\" values=\"" + rot_text + keys + " additive=\"sum\"/>\n";
   o += head + "skewX\" values=\"" + values_text(skew, mode) + keys + " additive=\"sum\"/>\n";

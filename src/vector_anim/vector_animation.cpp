@@ -18,6 +18,7 @@ const char* kind_name(svg::Paint::Kind k) {
     case svg::Paint::Kind::None: return "none";
     case svg::Paint::Kind::Solid: return "solid";
     case svg::Paint::Kind::Gradient: return "gradient";
+    case svg::Paint::Kind::Image: return "picture";
   }
   return "?";
 }
@@ -26,6 +27,8 @@ void check_paint(const svg::Paint& p, const svg::Paint& p0, size_t f, const std:
   if (p.kind != p0.kind)
     throw usage_error(str_cat("frame ", f, ", ", where, ": ", what, " is ", kind_name(p.kind), ", frame 0 has ",
                               kind_name(p0.kind)));
+  if (p.kind == svg::Paint::Kind::Image && p.image.picture != p0.image.picture)
+    throw usage_error(str_cat("frame ", f, ", ", where, ": ", what, " shows another picture than frame 0"));
   if (p.kind == svg::Paint::Kind::Gradient) {
     if (p.gradient.type != p0.gradient.type)
       throw usage_error(str_cat("frame ", f, ", ", where, ": ", what, " gradient type differs from frame 0"));

@@ -23,8 +23,8 @@ struct LayerSpec {
   int group = -1;                    ///< innermost opacity group (index into groups), or −1
   svg::FillRule fill_rule = svg::FillRule::NonZero;
   svg::StrokeStyle stroke_style;     ///< output pixels
-  bool gradient = false;             ///< true: paint is a gradient (geometry below, output pixels)
-  svg::Paint paint;                  ///< the paint, gradients mapped to output pixels
+  bool gradient = false;             ///< true: paint is sampled per pixel (a gradient or a picture)
+  svg::Paint paint;                  ///< the paint, gradients and pictures mapped to output pixels
 };
 
 /// A group of the layout: a scene OpacityGroup, or the group of one element painted with both fill

@@ -4,6 +4,7 @@
 
 #include <cstddef>
 #include <string>
+#include <vector>
 
 #include "aniclipart/svg/scene.h"
 
@@ -16,9 +17,20 @@ struct ReadOptions {
   size_t max_points = 20000000;        ///< Bézier points in the whole scene
   double max_coordinate = 1e9;         ///< largest |canvas coordinate| accepted, pixels
   double max_document_size = 1e6;      ///< largest natural width or height accepted, pixels
+  double max_image_pixels = 2.5e7;     ///< largest picture an <image> may decode to, pixels
+  int max_image_nesting = 8;           ///< SVG documents shown by <image> inside one another
+  /// Where relative <image> references are looked up: the document's folder (read_svg_file sets
+  /// it; "" for a string means the current directory). External files are read only from disk
+  /// (no network); a missing or unreadable one draws nothing and warns.
+  std::string resource_dir;
+  /// False for a document embedded in a data: URI (it has no location; like resvg, its own
+  /// references to files are not followed).
+  bool allow_external_files = true;
+  /// Set by the reader for SVG documents shown by <image>: the files above this one (cycle guard).
+  std::vector<std::string> documents_above;
 };
 
-/// Reads the SVG file at `path`. Throws Error(BadInput) naming the file when it is missing,
+/// Reads the SVG file at `path` (plain or gzip-compressed .svgz). Throws Error(BadInput) naming the file when it is missing,
 /// unreadable, not XML, not an <svg> document, has no size (zero width/height, empty viewBox, or
 /// no size and no content), contains numbers out of range, or exceeds `options`' limits
 /// (nesting, <use> expansion or cycles, point count). Unsupported features never throw: each

@@ -4,6 +4,8 @@
 
 #include <cmath>
 #include <cstddef>
+#include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -77,12 +79,30 @@ struct Gradient {
   std::vector<GradientStop> stops;  ///< at least one stop
 };
 
+/// A raster picture (what an SVG <image> shows): 8-bit straight RGBA, row-major, top row first.
+struct Picture {
+  int width = 0, height = 0;
+  std::vector<uint8_t> rgba;  ///< width·height·4 bytes
+};
+
+/// A picture as a paint: picture pixel space (x in [0, width], y in [0, height], texel (i, j) centred
+/// at (i + ½, j + ½)) mapped to the canvas by `to_canvas`. Sampled bilinearly in premultiplied
+/// alpha (nearest texel when `smooth` is false: image-rendering optimizeSpeed / pixelated), the
+/// edge texels extended beyond the picture. An <image> is a rectangle path filled with one.
+struct ImagePaint {
+  std::string id;                          ///< source element id, for diagnostics and the writers
+  std::shared_ptr<const Picture> picture;  ///< shared by the frames of an animation (never null)
+  Affine to_canvas;                        ///< picture pixels → canvas pixels
+  bool smooth = true;
+};
+
 /// How a fill or stroke is painted.
 struct Paint {
-  enum class Kind { None, Solid, Gradient };
+  enum class Kind { None, Solid, Gradient, Image };
   Kind kind = Kind::None;
   Rgba color;          ///< Kind::Solid
   Gradient gradient;   ///< Kind::Gradient
+  ImagePaint image;    ///< Kind::Image
   float opacity = 1;   ///< fill-opacity or stroke-opacity, in [0, 1]
   bool visible() const { return kind != Kind::None && opacity > 0; }
 };

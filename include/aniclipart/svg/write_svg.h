@@ -26,11 +26,12 @@ struct SvgWriteHooks {
   /// Markup inserted inside the <path> of scene.paths[i] (the path is then written with a closing
   /// tag instead of "/>"); "" for none.
   std::function<std::string(size_t path_index)> path_children;
-  /// Markup inserted after the <stop>s of the gradient used by path i's fill (stroke = false) or
-  /// stroke (stroke = true). Gradients are shared between paths only where both the gradient and
-  /// this markup are equal.
+  /// Markup inserted after the <stop>s of the gradient (or the <image> of the picture pattern)
+  /// used by path i's fill (stroke = false) or stroke (stroke = true). Paint servers are shared
+  /// between paths only where both the paint and this markup are equal.
   std::function<std::string(size_t path_index, bool stroke)> gradient_children;
-  /// Prefix of every gradient id written ("aniclipart-gradient-N"), so that several documents can
+  /// Prefix of every paint server id written ("aniclipart-gradient-N", "aniclipart-image-N"; a
+  /// picture paint is written as a one-tile pattern holding a PNG <image>), so that several documents can
   /// be inlined in one HTML page without id clashes.
   std::string id_prefix;
   /// Markup placed first in the document body (after <defs>), under every path, e.g. a background.
