@@ -9,6 +9,7 @@ aniclipart_add_module(raster_core
     layout.cpp
     rasterize_cpu.cpp
     render_rgba.cpp
+    filters.cpp
   PUBLIC_DEPS aniclipart::core)
 
 # The tensor side: autograd, batches of frames, the device kernels, the textured-mesh warp.

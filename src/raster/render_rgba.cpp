@@ -3,13 +3,16 @@
 #include <algorithm>
 #include <cmath>
 
+#include "aniclipart/raster/filters.h"
 #include "aniclipart/raster/layout.h"
 #include "parallel.h"
 #include "rasterize_cpu.h"
 
 namespace aniclipart::raster {
 
-RgbaImage render_scene_rgba(const svg::Scene& scene, const RenderOptions& o) {
+RgbaImage render_scene_rgba(const svg::Scene& filtered, const RenderOptions& o) {
+  if (!filtered.filters.empty()) return render_scene_rgba(resolve_filters(filtered, o), o);
+  const svg::Scene& scene = filtered;
   const RasterLayout layout = make_layout(scene, o);
   const std::vector<float> points = scene_point_values<float>(scene, o.view);
   const std::vector<float> colors = layer_color_values<float>(scene, layout);

@@ -22,6 +22,7 @@ aniclipart_add_module(svg
     fonts.cpp
     text_emitter.cpp
     image_emitter.cpp
+    filter_emitter.cpp
     read_svg.cpp
     normalize.cpp
     write_svg.cpp

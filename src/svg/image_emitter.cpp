@@ -242,9 +242,21 @@ void SceneBuilder::render_image(const pugi::xml_node& el, const Frame& f) {
 void SceneBuilder::embed_scene(const Scene& sub, const Affine& t) {
   const int parent = materialize_opacity_groups();
   const int base = static_cast<int>(scene_.opacity_groups.size());
+  const int filter_base = static_cast<int>(scene_.filters.size());
   const int depth0 = static_cast<int>(groups_.size());
+  const double sx = std::hypot(t.a, t.b), sy = std::hypot(t.c, t.d);
+  for (Filter fl : sub.filters) {
+    fl.grow_left *= sx, fl.grow_right *= sx, fl.grow_top *= sy, fl.grow_bottom *= sy;
+    for (FilterPrimitive& p : fl.primitives) {
+      p.sub_x0 *= sx, p.sub_x1 *= sx, p.sub_y0 *= sy, p.sub_y1 *= sy;
+      p.std_dev_x *= sx, p.std_dev_y *= sy;
+      p.offset = t.apply_linear(p.offset);
+    }
+    scene_.filters.push_back(std::move(fl));
+  }
   for (OpacityGroup g : sub.opacity_groups) {
     g.parent = g.parent < 0 ? parent : g.parent + base;
+    if (g.filter >= 0) g.filter += filter_base;
     if (g.depth >= 0) g.depth += depth0;
     scene_.opacity_groups.push_back(std::move(g));
   }

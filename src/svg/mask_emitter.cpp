@@ -265,13 +265,13 @@ void SceneBuilder::clip_drawn_to_rect(size_t first_path, size_t first_group, con
   for (size_t i = first_path; i < scene_.paths.size(); ++i) shift(scene_.paths[i].opacity_group);
   for (PendingGroup& g : opacity_stack_) shift(g.index);
   scene_.opacity_groups.insert(scene_.opacity_groups.begin() + host,
-                               OpacityGroup{"", 1, parent, OpacityGroup::Role::Content, depth});
+                               OpacityGroup{"", 1, parent, OpacityGroup::Role::Content, depth, -1});
   for (size_t g = static_cast<size_t>(host) + 1; g < scene_.opacity_groups.size(); ++g)
     if (scene_.opacity_groups[g].parent == parent) scene_.opacity_groups[g].parent = host;
   for (size_t i = first_path; i < scene_.paths.size(); ++i)
     if (scene_.paths[i].opacity_group == parent) scene_.paths[i].opacity_group = host;
   const int mask = static_cast<int>(scene_.opacity_groups.size());
-  scene_.opacity_groups.push_back(OpacityGroup{id, 1, host, OpacityGroup::Role::MaskAlpha, depth});
+  scene_.opacity_groups.push_back(OpacityGroup{id, 1, host, OpacityGroup::Role::MaskAlpha, depth, -1});
   scene_.paths.push_back(rect_path(ctm, x, y, w, h, id));
   scene_.paths.back().opacity_group = mask;
 }

@@ -116,9 +116,7 @@ double SceneBuilder::length_attr(const pugi::xml_node& el, const char* name, dou
   return length_to_px(l, font_size, percent_base);
 }
 
-void SceneBuilder::warn_unsupported_properties(const pugi::xml_node& el, const ComputedStyle& s) {
-  if (!s.filter.empty()) warnings_.add("filter effects (filter) not applied");
-}
+void SceneBuilder::warn_unsupported_properties(const pugi::xml_node& el, const ComputedStyle& s) {}
 
 void SceneBuilder::push_group(const pugi::xml_node& el, const ComputedStyle& s) {
   groups_.push_back(el.attribute("id").value());
@@ -139,7 +137,7 @@ int SceneBuilder::materialize_opacity_groups() {
   for (PendingGroup& g : opacity_stack_) {
     if (g.index == -2) continue;
     if (g.index == -1) {
-      scene_.opacity_groups.push_back(OpacityGroup{g.id, g.opacity, parent, g.role, g.depth});
+      scene_.opacity_groups.push_back(OpacityGroup{g.id, g.opacity, parent, g.role, g.depth, -1});
       g.index = static_cast<int>(scene_.opacity_groups.size()) - 1;
     }
     parent = g.index;
@@ -276,7 +274,7 @@ void SceneBuilder::render_element(const pugi::xml_node& el, const Frame& parent,
     f.has_context = parent.has_context;
     f.context_fill = parent.context_fill;
     f.context_stroke = parent.context_stroke;
-    with_masks(el, f, [&] { render_text(el, f); });
+    with_masks(el, f, [&] { filtered(el, f, [&] { render_text(el, f); }); });
     return;
   }
   if (name == "image") {
@@ -284,7 +282,7 @@ void SceneBuilder::render_element(const pugi::xml_node& el, const Frame& parent,
     f.ctm = parent.ctm * element_transform(f.style, parent.vp_w, parent.vp_h);
     f.vp_w = parent.vp_w;
     f.vp_h = parent.vp_h;
-    with_masks(el, f, [&] { render_image(el, f); });
+    with_masks(el, f, [&] { filtered(el, f, [&] { render_image(el, f); }); });
     return;
   }
   if (!container && !shape) {
@@ -303,7 +301,7 @@ void SceneBuilder::render_element(const pugi::xml_node& el, const Frame& parent,
   f.context_fill = parent.context_fill;
   f.context_stroke = parent.context_stroke;
   f.ctm = f.ctm * element_transform(f.style, f.vp_w, f.vp_h);
-  with_masks(el, f, [&] {
+  with_masks(el, f, [&] { filtered(el, f, [&] {
     if (shape) {
       render_shape(el, name, f);
       return;
@@ -331,7 +329,19 @@ void SceneBuilder::render_element(const pugi::xml_node& el, const Frame& parent,
       render_children(el, f, depth + 1);
     }
     if (!host) pop_group();
-  });
+  }); });
+}
+
+// Runs `content` inside the element's filter group when it has a filter: the element's opacity
+// then moves onto that group (opacity applies after the filter).
+void SceneBuilder::filtered(const pugi::xml_node& el, Frame& f, const std::function<void()>& content) {
+  if (f.style.filter.empty()) {
+    content();
+    return;
+  }
+  const double opacity = f.style.opacity;
+  f.style.opacity = 1;
+  with_filter(el, f, opacity, content);
 }
 
 // A nested <svg> (use == nullptr), or a <symbol> / <svg> instanced by the <use> element `*use`:

@@ -10,12 +10,8 @@ import sys
 from pathlib import Path
 
 LIST = Path(__file__).resolve().parents[1] / "data" / "resvg-expected-failures.txt"
-NOT_IMPLEMENTED = {
-    "structure/image": "the image element is not rendered",
-    "filters/feGaussianBlur": "filters are not applied", "filters/feOffset": "filters are not applied",
-    "filters/feFlood": "filters are not applied", "filters/feMerge": "filters are not applied",
-    "masking/clip": "the CSS clip property is not supported",
-}
+NOT_IMPLEMENTED = {}
+COMPLEX_TRANSFORM = "filter under a rotation or skew: blurred and offset along the canvas axes"
 
 
 def reason_for(key, mad, text):
@@ -28,6 +24,10 @@ def reason_for(key, mad, text):
         return f"text layout or font features ({how})"
     if "image" in key:
         return f"uses an image ({how})"
+    if key.startswith("filters/") and key.endswith("complex-transform"):
+        return f"{COMPLEX_TRANSFORM} ({how})"
+    if "stdDeviation" in key:
+        return f"blur kernel (SVG's box blurs / sampled Gaussian, resvg an IIR filter) ({how})"
     if "filter" in key:
         return f"uses a filter ({how})"
     return how

@@ -132,6 +132,34 @@ struct Contour {
   size_t segment_count() const { return points.empty() ? 0 : (points.size() - 1) / 3; }
 };
 
+/// One filter primitive (feGaussianBlur, feOffset, feFlood, feMerge), resolved to canvas pixels.
+struct FilterPrimitive {
+  enum class Type { GaussianBlur, Offset, Flood, Merge };
+  static constexpr int kSourceGraphic = -1, kSourceAlpha = -2;
+  Type type = Type::GaussianBlur;
+  /// Inputs: kSourceGraphic, kSourceAlpha or the index of an earlier primitive (Merge: any
+  /// number, bottom first; Blur and Offset: one; Flood: none).
+  std::vector<int> inputs;
+  /// The primitive subregion, canvas pixels relative to the filter region's top-left corner;
+  /// absent: the whole filter region.
+  bool has_subregion = false;
+  double sub_x0 = 0, sub_y0 = 0, sub_x1 = 0, sub_y1 = 0;
+  double std_dev_x = 0, std_dev_y = 0;  ///< GaussianBlur, canvas pixels (0: no blur that way)
+  Vec2 offset;                          ///< Offset (dx, dy), canvas pixels
+  Rgba flood{0, 0, 0, 1};               ///< Flood colour, alpha including flood-opacity
+  bool linear_rgb = true;               ///< color-interpolation-filters: linearRGB (the default) or sRGB
+};
+
+/// A filter effect on an OpacityGroup: its content is rendered on its own, the primitives run on
+/// that image in order (the last one's result is drawn), then clipping, masking and opacity apply.
+/// The filter region follows the content: it is the canvas bounding box of the group's path
+/// points grown by `grow_*` (canvas pixels, negative to shrink), so it moves with the mesh.
+struct Filter {
+  std::string id;
+  double grow_left = 0, grow_top = 0, grow_right = 0, grow_bottom = 0;
+  std::vector<FilterPrimitive> primitives;  ///< at least one
+};
+
 /// A group composited on its own: its paths are composited together, then faded as one (opacity
 /// below 1) and/or masked. A group of role MaskAlpha or MaskLuminance is not painted: it is the
 /// mask of its parent group. Its paths are composited like any others, the result is reduced to one
@@ -151,6 +179,7 @@ struct OpacityGroup {
   /// container are its entry (Path::groups[depth] is their id); mask groups and their hosts are
   /// no container's entry and sit between entries depth − 1 and depth.
   int depth = -1;
+  int filter = -1;  ///< index into Scene::filters, or -1 (a filtered group has no mask child)
 };
 
 /// One painted element: an SVG shape (path, rect, circle, …) resolved to cubic contours.
@@ -177,6 +206,7 @@ struct Scene {
   double width = 0, height = 0;       ///< canvas size in pixels (not rounded)
   std::vector<Path> paths;
   std::vector<OpacityGroup> opacity_groups;
+  std::vector<Filter> filters;
   std::vector<std::string> warnings;  ///< one line per unsupported feature kind met, naming it
 };
 

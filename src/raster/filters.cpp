@@ -1,0 +1,352 @@
+#include "aniclipart/raster/filters.h"
+
+#include <algorithm>
+#include <cmath>
+#include <memory>
+
+#include "aniclipart/raster/render_rgba.h"
+#include "parallel.h"
+
+namespace aniclipart::raster {
+namespace {
+
+float srgb_to_linear(float c) { return c <= 0.04045f ? c / 12.92f : std::pow((c + 0.055f) / 1.055f, 2.4f); }
+float linear_to_srgb(float c) { return c <= 0.0031308f ? c * 12.92f : 1.055f * std::pow(c, 1 / 2.4f) - 0.055f; }
+
+// Converts a premultiplied image between sRGB and linearRGB (on the un-premultiplied colour).
+void convert_space(RgbaImage& img, bool to_linear) {
+  const int64_t n = static_cast<int64_t>(img.pixels.size() / 4);
+  float* p = img.pixels.data();
+  parallel_for(0, n, 4096, [&](int64_t b, int64_t e) {
+    for (int64_t i = b; i < e; ++i) {
+      float* q = p + 4 * i;
+      const float a = q[3];
+      if (!(a > 0)) continue;
+      for (int c = 0; c < 3; ++c) {
+        const float v = std::clamp(q[c] / a, 0.0f, 1.0f);
+        q[c] = (to_linear ? srgb_to_linear(v) : linear_to_srgb(v)) * a;
+      }
+    }
+  });
+}
+
+// One 1-D pass over `n` samples spaced `stride` floats apart (4 channels each): a box of `size`
+// samples whose window for output i is [i - lo, i - lo + size - 1]; outside is transparent.
+void box_pass(const float* in, float* out, int n, int64_t stride, int size, int lo) {
+  double sum[4] = {0, 0, 0, 0};
+  // Window for output 0: [-lo, size - 1 - lo].
+  for (int k = -lo; k <= size - 1 - lo; ++k)
+    if (k >= 0 && k < n)
+      for (int c = 0; c < 4; ++c) sum[c] += in[k * stride + c];
+  for (int i = 0; i < n; ++i) {
+    for (int c = 0; c < 4; ++c) out[i * stride + c] = static_cast<float>(sum[c] / size);
+    const int leave = i - lo, enter = i - lo + size;
+    if (leave >= 0 && leave < n)
+      for (int c = 0; c < 4; ++c) sum[c] -= in[leave * stride + c];
+    if (enter >= 0 && enter < n)
+      for (int c = 0; c < 4; ++c) sum[c] += in[enter * stride + c];
+  }
+}
+
+void kernel_pass(const float* in, float* out, int n, int64_t stride, const std::vector<double>& w) {
+  const int r = static_cast<int>(w.size() / 2);
+  for (int i = 0; i < n; ++i) {
+    double acc[4] = {0, 0, 0, 0};
+    for (int k = -r; k <= r; ++k) {
+      const int j = i + k;
+      if (j < 0 || j >= n) continue;
+      for (int c = 0; c < 4; ++c) acc[c] += w[static_cast<size_t>(k + r)] * in[j * stride + c];
+    }
+    for (int c = 0; c < 4; ++c) out[i * stride + c] = static_cast<float>(acc[c]);
+  }
+}
+
+// Blurs every line of the image along one axis (horizontal: rows) with standard deviation σ.
+void blur_axis(RgbaImage& img, double sigma, bool horizontal) {
+  if (!(sigma > 0)) return;
+  const int n = horizontal ? img.width : img.height, lines = horizontal ? img.height : img.width;
+  const int64_t stride = horizontal ? 4 : 4 * static_cast<int64_t>(img.width);
+  const int64_t line_step = horizontal ? 4 * static_cast<int64_t>(img.width) : 4;
+  float* base = img.pixels.data();
+  std::vector<double> kernel;
+  int d = 0;
+  if (sigma >= 2.0) {
+    d = static_cast<int>(std::floor(sigma * 3 * std::sqrt(2 * M_PI) / 4 + 0.5));
+  } else {
+    const int r = static_cast<int>(std::ceil(3 * sigma));
+    double total = 0;
+    for (int k = -r; k <= r; ++k) total += kernel.emplace_back(std::exp(-(k * k) / (2 * sigma * sigma)));
+    for (double& v : kernel) v /= total;
+  }
+  parallel_for(0, lines, 8, [&](int64_t b, int64_t e) {
+    std::vector<float> a(static_cast<size_t>(n) * 4), t(static_cast<size_t>(n) * 4);
+    for (int64_t l = b; l < e; ++l) {
+      float* line = base + l * line_step;
+      for (int i = 0; i < n; ++i)
+        for (int c = 0; c < 4; ++c) a[static_cast<size_t>(i) * 4 + c] = line[i * stride + c];
+      if (d > 0) {
+        if (d % 2 == 1) {
+          const int r = (d - 1) / 2;
+          box_pass(a.data(), t.data(), n, 4, d, r);
+          box_pass(t.data(), a.data(), n, 4, d, r);
+          box_pass(a.data(), t.data(), n, 4, d, r);
+        } else {
+          // Even d: two boxes of d, centred on the left and the right pixel boundary, then d + 1.
+          box_pass(a.data(), t.data(), n, 4, d, d / 2);
+          box_pass(t.data(), a.data(), n, 4, d, d / 2 - 1);
+          box_pass(a.data(), t.data(), n, 4, d + 1, d / 2);
+        }
+      } else {
+        kernel_pass(a.data(), t.data(), n, 4, kernel);
+      }
+      for (int i = 0; i < n; ++i)
+        for (int c = 0; c < 4; ++c) line[i * stride + c] = t[static_cast<size_t>(i) * 4 + c];
+    }
+  });
+}
+
+struct Result {
+  RgbaImage image;
+  bool linear = false;
+};
+
+int chain_contains(const svg::Scene& s, int group, int target) {
+  for (int g = group, guard = 0; g >= 0 && guard < 100000; g = s.opacity_groups[static_cast<size_t>(g)].parent, ++guard)
+    if (g == target) return 1;
+  return 0;
+}
+
+int nesting(const svg::Scene& s, int group) {
+  int n = 0;
+  for (int g = group; g >= 0 && n < 100000; g = s.opacity_groups[static_cast<size_t>(g)].parent) ++n;
+  return n;
+}
+
+// Replaces filtered group g by a picture path (see resolve_filters).
+void flatten_group(svg::Scene& s, int g, const RenderOptions& o) {
+  svg::OpacityGroup& og = s.opacity_groups[static_cast<size_t>(g)];
+  const svg::Filter filter = s.filters[static_cast<size_t>(og.filter)];
+  double rx0, ry0, rx1, ry1;
+  filter_region(s, g, rx0, ry0, rx1, ry1);
+  og.filter = -1;
+  std::vector<size_t> members;
+  for (size_t i = 0; i < s.paths.size(); ++i)
+    if (chain_contains(s, s.paths[i].opacity_group, g)) members.push_back(i);
+  if (members.empty() || filter.primitives.empty()) return;
+  // The region's pixels (output), kept within reach of the visible canvas.
+  double bx0 = 1e300, by0 = 1e300, bx1 = -1e300, by1 = -1e300;
+  for (const svg::Vec2 c : {svg::Vec2{rx0, ry0}, svg::Vec2{rx1, ry0}, svg::Vec2{rx0, ry1}, svg::Vec2{rx1, ry1}}) {
+    const svg::Vec2 q = o.view.apply(c);
+    bx0 = std::min(bx0, q.x), by0 = std::min(by0, q.y), bx1 = std::max(bx1, q.x), by1 = std::max(by1, q.y);
+  }
+  const double scale = std::max(std::hypot(o.view.a, o.view.b), std::hypot(o.view.c, o.view.d));
+  double reach = 2;
+  for (const svg::FilterPrimitive& p : filter.primitives)
+    reach += scale * (3 * std::max(p.std_dev_x, p.std_dev_y) + std::abs(p.offset.x) + std::abs(p.offset.y));
+  reach = std::min(reach, 4096.0);
+  const double ix0 = std::max(std::floor(bx0), -reach), iy0 = std::max(std::floor(by0), -reach);
+  const double ix1 = std::min(std::ceil(bx1), o.width + reach), iy1 = std::min(std::ceil(by1), o.height + reach);
+  std::vector<svg::Path> kept;
+  kept.reserve(s.paths.size() - members.size() + 1);
+  svg::Scene sub;
+  sub.width = s.width, sub.height = s.height;
+  // The group's subtree, re-rooted at g.
+  std::vector<int> remap(s.opacity_groups.size(), -1);
+  for (size_t k = 0; k < s.opacity_groups.size(); ++k)
+    if (chain_contains(s, static_cast<int>(k), g)) {
+      remap[k] = static_cast<int>(sub.opacity_groups.size());
+      sub.opacity_groups.push_back(s.opacity_groups[k]);
+    }
+  for (svg::OpacityGroup& q : sub.opacity_groups) q.parent = q.parent >= 0 ? remap[static_cast<size_t>(q.parent)] : -1;
+  sub.opacity_groups[static_cast<size_t>(remap[static_cast<size_t>(g)])].parent = -1;
+  sub.opacity_groups[static_cast<size_t>(remap[static_cast<size_t>(g)])].opacity = 1;
+  for (svg::OpacityGroup& q : sub.opacity_groups) q.filter = -1;
+  for (size_t i : members) {
+    svg::Path p = s.paths[i];
+    p.opacity_group = remap[static_cast<size_t>(p.opacity_group)];
+    sub.paths.push_back(std::move(p));
+  }
+  svg::Path rep;
+  rep.id = filter.id;
+  rep.element = "filter";
+  rep.groups = s.paths[members[0]].groups;
+  rep.opacity = og.opacity;
+  rep.opacity_group = og.parent;
+  const bool drawn = ix1 > ix0 && iy1 > iy0 && (ix1 - ix0) * (iy1 - iy0) <= 1.0e8 &&
+                     std::fabs(o.view.det()) > 1e-300;
+  if (drawn) {
+    RenderOptions ro = o;
+    ro.width = static_cast<int>(ix1 - ix0);
+    ro.height = static_cast<int>(iy1 - iy0);
+    ro.view = svg::Affine::translate(-ix0, -iy0) * o.view;
+    ro.background = svg::Rgba{0, 0, 0, 0};
+    const RgbaImage source = render_scene_rgba(sub, ro);
+    const RgbaImage out = run_filter(filter, source, static_cast<int>(ix0), static_cast<int>(iy0), o.view, {rx0, ry0});
+    auto pic = std::make_shared<svg::Picture>();
+    pic->width = out.width;
+    pic->height = out.height;
+    pic->rgba = to_straight_rgba8(out);
+    const svg::Affine back = o.view.inverse();
+    svg::Contour c;
+    const svg::Vec2 corners[4] = {{ix0, iy0}, {ix1, iy0}, {ix1, iy1}, {ix0, iy1}};
+    c.points.push_back(back.apply(corners[0]));
+    for (int k = 1; k <= 4; ++k) {
+      const svg::Vec2 a = back.apply(corners[k - 1]), b = back.apply(corners[k % 4]);
+      c.points.push_back(a + (1.0 / 3) * (b - a));
+      c.points.push_back(a + (2.0 / 3) * (b - a));
+      c.points.push_back(b);
+    }
+    c.closed = true;
+    rep.contours.push_back(std::move(c));
+    rep.fill.kind = svg::Paint::Kind::Image;
+    rep.fill.image.id = filter.id;
+    rep.fill.image.picture = std::move(pic);
+    rep.fill.image.to_canvas = back * svg::Affine::translate(ix0, iy0);
+  }
+  size_t m = 0;
+  for (size_t i = 0; i < s.paths.size(); ++i) {
+    if (m < members.size() && members[m] == i) {
+      if (m == 0 && drawn) kept.push_back(rep);
+      ++m;
+      continue;
+    }
+    kept.push_back(std::move(s.paths[i]));
+  }
+  s.paths = std::move(kept);
+}
+
+}  // namespace
+
+void gaussian_blur(RgbaImage& image, double sx, double sy) {
+  blur_axis(image, sx, true);
+  blur_axis(image, sy, false);
+}
+
+RgbaImage run_filter(const svg::Filter& filter, const RgbaImage& source, int x0, int y0, const svg::Affine& view,
+                     svg::Vec2 origin) {
+  const int w = source.width, h = source.height;
+  const double sx = std::hypot(view.a, view.b), sy = std::hypot(view.c, view.d);
+  std::vector<Result> results;
+  auto input = [&](int k, bool linear) {
+    Result r;
+    if (k == svg::FilterPrimitive::kSourceGraphic || k == svg::FilterPrimitive::kSourceAlpha || k < 0 ||
+        k >= static_cast<int>(results.size())) {
+      r.image = source;
+      if (k == svg::FilterPrimitive::kSourceAlpha)
+        for (size_t i = 0; i < r.image.pixels.size(); i += 4) r.image.pixels[i] = r.image.pixels[i + 1] = r.image.pixels[i + 2] = 0;
+    } else {
+      r = results[static_cast<size_t>(k)];
+    }
+    if (r.linear != linear) {
+      convert_space(r.image, linear);
+      r.linear = linear;
+    }
+    return r.image;
+  };
+  for (const svg::FilterPrimitive& p : filter.primitives) {
+    RgbaImage img;
+    img.width = w, img.height = h;
+    switch (p.type) {
+      case svg::FilterPrimitive::Type::GaussianBlur: {
+        img = input(p.inputs.empty() ? -1 : p.inputs[0], p.linear_rgb);
+        double bx = p.std_dev_x * sx, by = p.std_dev_y * sy;
+        if (bx < 0.05) bx = 0;
+        if (by < 0.05) by = 0;
+        gaussian_blur(img, bx, by);
+        break;
+      }
+      case svg::FilterPrimitive::Type::Offset: {
+        const RgbaImage in = input(p.inputs.empty() ? -1 : p.inputs[0], p.linear_rgb);
+        const svg::Vec2 d = view.apply_linear(p.offset);
+        const int dx = static_cast<int>(std::trunc(d.x)), dy = static_cast<int>(std::trunc(d.y));
+        img.pixels.assign(in.pixels.size(), 0.f);
+        for (int y = 0; y < h; ++y) {
+          const int ys = y - dy;
+          if (ys < 0 || ys >= h) continue;
+          for (int x = 0; x < w; ++x) {
+            const int xs = x - dx;
+            if (xs < 0 || xs >= w) continue;
+            std::copy_n(in.pixels.data() + (static_cast<size_t>(ys) * w + xs) * 4, 4,
+                        img.pixels.data() + (static_cast<size_t>(y) * w + x) * 4);
+          }
+        }
+        break;
+      }
+      case svg::FilterPrimitive::Type::Flood: {
+        float c[3] = {p.flood.r, p.flood.g, p.flood.b};
+        if (p.linear_rgb)
+          for (float& v : c) v = srgb_to_linear(v);
+        const float a = p.flood.a;
+        img.pixels.resize(static_cast<size_t>(w) * h * 4);
+        for (size_t i = 0; i < img.pixels.size(); i += 4) {
+          img.pixels[i] = c[0] * a, img.pixels[i + 1] = c[1] * a, img.pixels[i + 2] = c[2] * a, img.pixels[i + 3] = a;
+        }
+        break;
+      }
+      case svg::FilterPrimitive::Type::Merge: {
+        img.pixels.assign(static_cast<size_t>(w) * h * 4, 0.f);
+        for (int k : p.inputs) {
+          const RgbaImage in = input(k, p.linear_rgb);
+          for (size_t i = 0; i < img.pixels.size(); i += 4) {
+            const float keep = 1 - in.pixels[i + 3];
+            for (int c = 0; c < 4; ++c) img.pixels[i + c] = in.pixels[i + c] + keep * img.pixels[i + c];
+          }
+        }
+        break;
+      }
+    }
+    if (p.has_subregion) {
+      // Pixels whose centre lies outside the subregion are transparent.
+      double qx0 = 1e300, qy0 = 1e300, qx1 = -1e300, qy1 = -1e300;
+      for (const svg::Vec2 c : {svg::Vec2{p.sub_x0, p.sub_y0}, svg::Vec2{p.sub_x1, p.sub_y0},
+                                svg::Vec2{p.sub_x0, p.sub_y1}, svg::Vec2{p.sub_x1, p.sub_y1}}) {
+        const svg::Vec2 q = view.apply(origin + c);
+        qx0 = std::min(qx0, q.x), qy0 = std::min(qy0, q.y), qx1 = std::max(qx1, q.x), qy1 = std::max(qy1, q.y);
+      }
+      for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) {
+          const double cx = x0 + x + 0.5, cy = y0 + y + 0.5;
+          if (cx >= qx0 && cx < qx1 && cy >= qy0 && cy < qy1) continue;
+          std::fill_n(img.pixels.data() + (static_cast<size_t>(y) * w + x) * 4, 4, 0.f);
+        }
+    }
+    results.push_back({std::move(img), p.linear_rgb});
+  }
+  Result last = std::move(results.back());
+  if (last.linear) convert_space(last.image, false);
+  return std::move(last.image);
+}
+
+void filter_region(const svg::Scene& s, int group, double& x0, double& y0, double& x1, double& y1) {
+  x0 = y0 = 1e300, x1 = y1 = -1e300;
+  for (const svg::Path& p : s.paths) {
+    if (!chain_contains(s, p.opacity_group, group)) continue;
+    for (const svg::Contour& c : p.contours)
+      for (const svg::Vec2& v : c.points) x0 = std::min(x0, v.x), y0 = std::min(y0, v.y), x1 = std::max(x1, v.x), y1 = std::max(y1, v.y);
+  }
+  if (x0 > x1) return;
+  const int f = s.opacity_groups[static_cast<size_t>(group)].filter;
+  if (f < 0) return;
+  const svg::Filter& fl = s.filters[static_cast<size_t>(f)];
+  x0 -= fl.grow_left, y0 -= fl.grow_top, x1 += fl.grow_right, y1 += fl.grow_bottom;
+}
+
+svg::Scene resolve_filters(const svg::Scene& scene, const RenderOptions& o) {
+  svg::Scene s = scene;
+  if (s.filters.empty()) return s;
+  for (;;) {
+    int best = -1, best_depth = -1;
+    for (size_t g = 0; g < s.opacity_groups.size(); ++g) {
+      const int f = s.opacity_groups[g].filter;
+      if (f < 0 || f >= static_cast<int>(s.filters.size())) continue;
+      const int d = nesting(s, static_cast<int>(g));
+      if (d > best_depth) best = static_cast<int>(g), best_depth = d;
+    }
+    if (best < 0) break;
+    flatten_group(s, best, o);
+  }
+  s.filters.clear();
+  return s;
+}
+
+}  // namespace aniclipart::raster
