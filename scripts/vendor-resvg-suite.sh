@@ -20,6 +20,7 @@ categories=(
   structure/switch structure/transform-origin structure/image
   masking/clipPath masking/clip-rule masking/clip masking/mask
   filters/feGaussianBlur filters/feOffset filters/feFlood filters/feMerge
+  filters/feComposite filters/feColorMatrix filters/feBlend
 )
 git_dir=$src
 [[ -d $src/.git ]] && git_dir=$src/.git

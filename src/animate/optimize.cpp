@@ -2,6 +2,7 @@
 // checkpoints.
 #include "aniclipart/animate/optimize.h"
 
+#include <cstdio>
 #include <ATen/ATen.h>
 #include <ATen/CPUGeneratorImpl.h>
 #include <nlohmann/json.hpp>
@@ -73,6 +74,11 @@ AnimateProblem make_problem(const anim::RiggedClipart& rigged, const AnimateOpti
   ro.view = svg::Affine{p.scale_x, 0, 0, p.scale_y, 0, 0};
   p.layout = raster::make_layout(rigged.scene, ro);
   p.colors = raster::layer_colors(rigged.scene, p.layout, at::kFloat);
+  if (!rigged.scene.filters.empty()) {
+    p.filtered = true;
+    p.stages = raster::make_filtered_layout(rigged.scene, ro);
+    for (const std::string& w : p.stages.warnings) std::fprintf(stderr, "aniclipart: warning: %s\n", w.c_str());
+  }
   p.rest_points = anim::rest_scene_points(rigged);
   ANICLIPART_CHECK(p.rest_points.size(0) == p.layout.point_count, "bound scene has ", p.rest_points.size(0),
                    " points but its layout ", p.layout.point_count);
@@ -100,7 +106,8 @@ at::Tensor render_poses(const AnimateProblem& p, const at::Tensor& scene_points)
   const bool on_gpu = scene_points.is_cuda() && raster::has_cuda_kernels();
   const at::Device device = on_gpu ? scene_points.device() : at::Device(at::kCPU);
   const at::Tensor pts = (scene_points * scale).to(device, at::kFloat).contiguous();
-  const at::Tensor rgba = raster::rasterize(p.layout, pts, p.colors.to(device));  // Q, R, R, 4 premultiplied
+  const at::Tensor rgba = p.filtered ? raster::rasterize_filtered(p.stages, pts)
+                                     : raster::rasterize(p.layout, pts, p.colors.to(device));  // Q, R, R, 4 premultiplied
   return rgba.narrow(3, 0, 3) + (1.0 - rgba.narrow(3, 3, 1));
 }
 

@@ -19,6 +19,7 @@ aniclipart_add_module(raster
     rasterize_emulated.cpp
     warp_texture_emulated.cpp
     rasterize.cpp
+    rasterize_filtered.cpp
     warp_texture_cpu.cpp
     warp_texture.cpp
   PUBLIC_DEPS aniclipart::core aniclipart::raster_core aniclipart_torch

@@ -105,6 +105,113 @@ void blur_axis(RgbaImage& img, double sigma, bool horizontal) {
   });
 }
 
+// The blend function B(Cb, Cs) of feBlend on un-premultiplied RGB (W3C Compositing and Blending).
+float lum(const float* c) { return 0.3f * c[0] + 0.59f * c[1] + 0.11f * c[2]; }
+void clip_color(float* c) {
+  const float l = lum(c), n = std::min({c[0], c[1], c[2]}), x = std::max({c[0], c[1], c[2]});
+  for (int i = 0; i < 3; ++i) {
+    if (n < 0 && l - n > 0) c[i] = l + (c[i] - l) * l / (l - n);
+    if (x > 1 && x - l > 0) c[i] = l + (c[i] - l) * (1 - l) / (x - l);
+  }
+}
+void set_lum(float* c, float l) {
+  const float d = l - lum(c);
+  for (int i = 0; i < 3; ++i) c[i] += d;
+  clip_color(c);
+}
+float sat(const float* c) { return std::max({c[0], c[1], c[2]}) - std::min({c[0], c[1], c[2]}); }
+void set_sat(float* c, float s) {
+  const float n = std::min({c[0], c[1], c[2]}), x = std::max({c[0], c[1], c[2]});
+  for (int i = 0; i < 3; ++i) c[i] = x > n ? (c[i] - n) * s / (x - n) : 0;
+}
+
+void blend_function(svg::FilterPrimitive::BlendMode m, const float* cb, const float* cs, float* out) {
+  using B = svg::FilterPrimitive::BlendMode;
+  auto hard_light = [](float b, float s) { return s <= 0.5f ? b * 2 * s : b + (2 * s - 1) - b * (2 * s - 1); };
+  for (int i = 0; i < 3; ++i) out[i] = cs[i];
+  switch (m) {
+    case B::Hue:
+      set_sat(out, sat(cb));
+      set_lum(out, lum(cb));
+      return;
+    case B::Saturation:
+      for (int i = 0; i < 3; ++i) out[i] = cb[i];
+      set_sat(out, sat(cs));
+      set_lum(out, lum(cb));
+      return;
+    case B::Color: set_lum(out, lum(cb)); return;
+    case B::Luminosity:
+      for (int i = 0; i < 3; ++i) out[i] = cb[i];
+      set_lum(out, lum(cs));
+      return;
+    default: break;
+  }
+  for (int i = 0; i < 3; ++i) {
+    const float b = cb[i], s = cs[i];
+    float r = s;
+    switch (m) {
+      case B::Multiply: r = b * s; break;
+      case B::Screen: r = b + s - b * s; break;
+      case B::Darken: r = std::min(b, s); break;
+      case B::Lighten: r = std::max(b, s); break;
+      case B::Overlay: r = hard_light(s, b); break;
+      case B::ColorDodge: r = b == 0 ? 0 : (s >= 1 ? 1 : std::min(1.0f, b / (1 - s))); break;
+      case B::ColorBurn: r = b >= 1 ? 1 : (s <= 0 ? 0 : 1 - std::min(1.0f, (1 - b) / s)); break;
+      case B::HardLight: r = hard_light(b, s); break;
+      case B::SoftLight: {
+        const float d = b <= 0.25f ? ((16 * b - 12) * b + 4) * b : std::sqrt(b);
+        r = s <= 0.5f ? b - (1 - 2 * s) * b * (1 - b) : b + (2 * s - 1) * (d - b);
+        break;
+      }
+      case B::Difference: r = std::abs(b - s); break;
+      case B::Exclusion: r = b + s - 2 * b * s; break;
+      default: break;
+    }
+    out[i] = r;
+  }
+}
+
+// One pixel of feComposite (premultiplied i1 `op` i2), feBlend (i1 = source on top, i2 =
+// backdrop) and feColorMatrix (on the un-premultiplied colour), into out.
+void composite_pixel(const svg::FilterPrimitive& p, const float* i1, const float* i2, float* out) {
+  using Op = svg::FilterPrimitive::Operator;
+  const float a1 = i1[3], a2 = i2[3];
+  for (int c = 0; c < 4; ++c) {
+    switch (p.composite) {
+      case Op::Over: out[c] = i1[c] + i2[c] * (1 - a1); break;
+      case Op::In: out[c] = i1[c] * a2; break;
+      case Op::Out: out[c] = i1[c] * (1 - a2); break;
+      case Op::Atop: out[c] = i1[c] * a2 + i2[c] * (1 - a1); break;
+      case Op::Xor: out[c] = i1[c] * (1 - a2) + i2[c] * (1 - a1); break;
+      case Op::Arithmetic:
+        out[c] = std::clamp(static_cast<float>(p.k1 * i1[c] * i2[c] + p.k2 * i1[c] + p.k3 * i2[c] + p.k4), 0.0f, 1.0f);
+        break;
+    }
+  }
+  if (p.composite == Op::Arithmetic)
+    for (int c = 0; c < 3; ++c) out[c] = std::min(out[c], out[3]);
+}
+
+void blend_pixel(const svg::FilterPrimitive& p, const float* s, const float* b, float* out) {
+  const float as = s[3], ab = b[3];
+  out[3] = as + ab - as * ab;
+  float cs[3], cb[3], r[3];
+  for (int c = 0; c < 3; ++c) cs[c] = as > 0 ? s[c] / as : 0, cb[c] = ab > 0 ? b[c] / ab : 0;
+  blend_function(p.blend, cb, cs, r);
+  for (int c = 0; c < 3; ++c) out[c] = s[c] * (1 - ab) + b[c] * (1 - as) + as * ab * r[c];
+}
+
+void color_matrix_pixel(const std::vector<double>& m, const float* in, float* out) {
+  const float a = in[3];
+  const double c[4] = {a > 0 ? in[0] / a : 0.0, a > 0 ? in[1] / a : 0.0, a > 0 ? in[2] / a : 0.0, a};
+  double r[4];
+  for (int i = 0; i < 4; ++i)
+    r[i] = std::clamp(m[5 * i] * c[0] + m[5 * i + 1] * c[1] + m[5 * i + 2] * c[2] + m[5 * i + 3] * c[3] + m[5 * i + 4],
+                      0.0, 1.0);
+  for (int i = 0; i < 3; ++i) out[i] = static_cast<float>(r[i] * r[3]);
+  out[3] = static_cast<float>(r[3]);
+}
+
 struct Result {
   RgbaImage image;
   bool linear = false;
@@ -281,6 +388,28 @@ RgbaImage run_filter(const svg::Filter& filter, const RgbaImage& source, int x0,
         for (size_t i = 0; i < img.pixels.size(); i += 4) {
           img.pixels[i] = c[0] * a, img.pixels[i + 1] = c[1] * a, img.pixels[i + 2] = c[2] * a, img.pixels[i + 3] = a;
         }
+        break;
+      }
+      case svg::FilterPrimitive::Type::Composite:
+      case svg::FilterPrimitive::Type::Blend: {
+        const RgbaImage a = input(p.inputs.empty() ? -1 : p.inputs[0], p.linear_rgb);
+        const RgbaImage b = input(p.inputs.size() < 2 ? -1 : p.inputs[1], p.linear_rgb);
+        img.pixels.resize(a.pixels.size());
+        const bool blend = p.type == svg::FilterPrimitive::Type::Blend;
+        for (size_t i = 0; i < img.pixels.size(); i += 4) {
+          if (blend) blend_pixel(p, &a.pixels[i], &b.pixels[i], &img.pixels[i]);
+          else composite_pixel(p, &a.pixels[i], &b.pixels[i], &img.pixels[i]);
+        }
+        break;
+      }
+      case svg::FilterPrimitive::Type::ColorMatrix: {
+        const RgbaImage a = input(p.inputs.empty() ? -1 : p.inputs[0], p.linear_rgb);
+        img.pixels.resize(a.pixels.size());
+        if (p.matrix.size() != 20) {
+          img.pixels = a.pixels;
+          break;
+        }
+        for (size_t i = 0; i < img.pixels.size(); i += 4) color_matrix_pixel(p.matrix, &a.pixels[i], &img.pixels[i]);
         break;
       }
       case svg::FilterPrimitive::Type::Merge: {

@@ -1,7 +1,8 @@
-// filter="url(#f)" with feGaussianBlur, feOffset, feFlood and feMerge (Inkscape's drop shadows,
-// blurs and glows): the element's content becomes a filtered group (Scene::filters); the plain
-// renderer runs the primitives (raster/filters.h). Other primitives: the element is drawn without
-// its filter, with a warning. docs/svg.md "Filters".
+// filter="url(#f)" with feGaussianBlur, feOffset, feFlood, feMerge, feComposite, feColorMatrix and
+// feBlend (Inkscape's drop shadows, blurs, glows and colour effects): the element's content becomes
+// a filtered group (Scene::filters); the renderers run the primitives (raster/filters.h,
+// raster/rasterize_filtered.h). Other primitives: the element is drawn without its filter, with a
+// warning. docs/svg.md "Filters".
 #include <algorithm>
 #include <cmath>
 #include <string_view>
@@ -52,6 +53,38 @@ bool parse_numbers(std::string_view s, std::vector<double>& out) {
   return true;
 }
 
+bool is_supported_primitive(const std::string& n) {
+  return n == "feGaussianBlur" || n == "feOffset" || n == "feFlood" || n == "feMerge" || n == "feComposite" ||
+         n == "feColorMatrix" || n == "feBlend";
+}
+
+// feColorMatrix as its 4 × 5 matrix (row-major). A malformed value list gives the identity (SVG's
+// error rule for this attribute, as librsvg and resvg).
+std::vector<double> color_matrix(const std::string& type, const std::string& values, bool has_values) {
+  std::vector<double> m = {1, 0, 0, 0, 0, 0, 1, 0, 0, 0, 0, 0, 1, 0, 0, 0, 0, 0, 1, 0};
+  std::vector<double> v;
+  const bool ok = parse_numbers(values, v);
+  if (type == "saturate") {
+    // Clamped to [0, 1] as SVG 1.1 specifies (and resvg does).
+    const double s = std::clamp(has_values && ok && v.size() == 1 ? v[0] : 1.0, 0.0, 1.0);
+    m = {0.213 + 0.787 * s, 0.715 - 0.715 * s, 0.072 - 0.072 * s, 0, 0,
+         0.213 - 0.213 * s, 0.715 + 0.285 * s, 0.072 - 0.072 * s, 0, 0,
+         0.213 - 0.213 * s, 0.715 - 0.715 * s, 0.072 + 0.928 * s, 0, 0,
+         0, 0, 0, 1, 0};
+  } else if (type == "hueRotate") {
+    const double a = (has_values && ok && v.size() == 1 ? v[0] : 0) * M_PI / 180, c = std::cos(a), s = std::sin(a);
+    m = {0.213 + c * 0.787 - s * 0.213, 0.715 - c * 0.715 - s * 0.715, 0.072 - c * 0.072 + s * 0.928, 0, 0,
+         0.213 - c * 0.213 + s * 0.143, 0.715 + c * 0.285 + s * 0.140, 0.072 - c * 0.072 - s * 0.283, 0, 0,
+         0.213 - c * 0.213 - s * 0.787, 0.715 - c * 0.715 + s * 0.715, 0.072 + c * 0.928 + s * 0.072, 0, 0,
+         0, 0, 0, 1, 0};
+  } else if (type == "luminanceToAlpha") {
+    m = {0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0.2125, 0.7154, 0.0721, 0, 0};
+  } else if (ok && v.size() == 20) {  // type="matrix" (the default)
+    m = v;
+  }
+  return m;
+}
+
 }  // namespace
 
 void SceneBuilder::with_filter(const pugi::xml_node& el, Frame& f, double opacity,
@@ -66,7 +99,7 @@ void SceneBuilder::with_filter(const pugi::xml_node& el, Frame& f, double opacit
     if (c.type() != pugi::node_element) continue;
     const std::string n = svg_element_name(c);
     if (n.empty() || n == "desc" || n == "title" || n == "metadata") continue;
-    if (n != "feGaussianBlur" && n != "feOffset" && n != "feFlood" && n != "feMerge") {
+    if (!is_supported_primitive(n)) {
       warnings_.add("filter primitive <" + n + "> not supported: the element is drawn without its filter");
       content();
       return;
@@ -145,7 +178,7 @@ void SceneBuilder::with_filter(const pugi::xml_node& el, Frame& f, double opacit
   for (pugi::xml_node c = filter.first_child(); c; c = c.next_sibling()) {
     if (c.type() != pugi::node_element) continue;
     const std::string n = svg_element_name(c);
-    if (n != "feGaussianBlur" && n != "feOffset" && n != "feFlood" && n != "feMerge") continue;
+    if (!is_supported_primitive(n)) continue;
     const int previous = out.primitives.empty() ? FilterPrimitive::kSourceGraphic
                                                 : static_cast<int>(out.primitives.size()) - 1;
     FilterPrimitive p;
@@ -198,6 +231,37 @@ void SceneBuilder::with_filter(const pugi::xml_node& el, Frame& f, double opacit
         opacity = l.unit == Length::Unit::Percent ? l.value / 100 : l.value;
       rgba.a *= static_cast<float>(std::clamp(opacity, 0.0, 1.0));
       p.flood = rgba;
+    } else if (n == "feComposite") {
+      p.type = FilterPrimitive::Type::Composite;
+      p.inputs = {input_of(attr(c, "in"), previous), input_of(attr(c, "in2"), previous)};
+      const std::string op = attr(c, "operator");
+      using Op = FilterPrimitive::Operator;
+      p.composite = op == "in" ? Op::In : op == "out" ? Op::Out : op == "atop" ? Op::Atop : op == "xor" ? Op::Xor
+                    : op == "arithmetic" ? Op::Arithmetic : Op::Over;
+      std::vector<double> v;
+      double* ks[4] = {&p.k1, &p.k2, &p.k3, &p.k4};
+      for (int k = 0; k < 4; ++k)
+        if (parse_numbers(attr(c, ("k" + std::to_string(k + 1)).c_str()), v) && v.size() == 1) *ks[k] = v[0];
+    } else if (n == "feColorMatrix") {
+      p.type = FilterPrimitive::Type::ColorMatrix;
+      p.inputs = {input_of(attr(c, "in"), previous)};
+      p.matrix = color_matrix(attr(c, "type"), attr(c, "values"), c.attribute("values") != nullptr);
+    } else if (n == "feBlend") {
+      p.type = FilterPrimitive::Type::Blend;
+      p.inputs = {input_of(attr(c, "in"), previous), input_of(attr(c, "in2"), previous)};
+      const std::string m = attr(c, "mode");
+      using B = FilterPrimitive::BlendMode;
+      static const std::pair<const char*, B> kModes[] = {
+          {"multiply", B::Multiply},     {"screen", B::Screen},          {"darken", B::Darken},
+          {"lighten", B::Lighten},       {"overlay", B::Overlay},        {"color-dodge", B::ColorDodge},
+          {"color-burn", B::ColorBurn},  {"hard-light", B::HardLight},   {"soft-light", B::SoftLight},
+          {"difference", B::Difference}, {"exclusion", B::Exclusion},    {"hue", B::Hue},
+          {"saturation", B::Saturation}, {"color", B::Color},            {"luminosity", B::Luminosity}};
+      p.blend = B::Normal;
+      for (const auto& [name, mode] : kModes)
+        if (m == name) p.blend = mode;
+      if (!m.empty() && m != "normal" && p.blend == B::Normal)
+        warnings_.add("feBlend mode '" + m + "' not known (normal used)");
     } else {
       p.type = FilterPrimitive::Type::Merge;
       for (pugi::xml_node m = c.first_child(); m; m = m.next_sibling())

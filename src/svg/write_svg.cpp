@@ -124,27 +124,6 @@ void write_gradient(std::string& o, const Gradient& g, const std::string& xml_id
   o += lin ? "</linearGradient>\n" : "</radialGradient>\n";
 }
 
-std::string base64(const std::string& bytes) {
-  static const char* const kAlphabet = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
-  std::string out;
-  out.reserve((bytes.size() + 2) / 3 * 4);
-  size_t i = 0;
-  for (; i + 2 < bytes.size(); i += 3) {
-    const unsigned v = (static_cast<unsigned char>(bytes[i]) << 16) | (static_cast<unsigned char>(bytes[i + 1]) << 8) |
-                       static_cast<unsigned char>(bytes[i + 2]);
-    for (int k = 18; k >= 0; k -= 6) out.push_back(kAlphabet[(v >> k) & 63]);
-  }
-  if (i < bytes.size()) {
-    const bool two = i + 1 < bytes.size();
-    const unsigned v = (static_cast<unsigned char>(bytes[i]) << 16) | (two ? static_cast<unsigned char>(bytes[i + 1]) << 8 : 0);
-    out.push_back(kAlphabet[(v >> 18) & 63]);
-    out.push_back(kAlphabet[(v >> 12) & 63]);
-    out.push_back(two ? kAlphabet[(v >> 6) & 63] : '=');
-    out.push_back('=');
-  }
-  return out;
-}
-
 // A picture paint as a one-tile userSpaceOnUse pattern holding the <image> (as PNG): the painted
 // path is the picture's (possibly deformed) rectangle, patternTransform its picture → canvas map.
 void write_image_pattern(std::string& o, const ImagePaint& im, const std::string& xml_id,
@@ -152,11 +131,7 @@ void write_image_pattern(std::string& o, const ImagePaint& im, const std::string
   const Picture& pic = *im.picture;
   std::string& data = png_cache[&pic];
   if (data.empty()) {
-    imageio::ImageRgba8 img;
-    img.width = pic.width;
-    img.height = pic.height;
-    img.pixels = pic.rgba;
-    data = "data:image/png;base64," + base64(imageio::encode_png(img));
+    data = imageio::png_data_uri(imageio::ImageRgba8{pic.width, pic.height, pic.rgba});
   }
   const Affine& m = im.to_canvas;
   o += "<pattern id=\"" + xml_id + "\" aniclipart:id=\"" + escape(im.id) +

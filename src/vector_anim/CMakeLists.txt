@@ -7,4 +7,4 @@ aniclipart_add_module(vector_anim
     lottie.cpp
     html_preview.cpp
   PUBLIC_DEPS aniclipart::core aniclipart::svg
-  PRIVATE_DEPS nlohmann_json::nlohmann_json PkgConfig::ANICLIPART_LIBZIP)
+  PRIVATE_DEPS aniclipart::imageio nlohmann_json::nlohmann_json PkgConfig::ANICLIPART_LIBZIP)

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "aniclipart/core/atomic_file.h"
+#include "aniclipart/imageio/png.h"
 #include "aniclipart/core/error.h"
 #include "frame_values.h"
 
@@ -282,6 +283,43 @@ struct LayerBuilder {
                 {"shapes", json::array({std::move(group)})}};
   }
 
+  // A picture path (svg::Paint::Kind::Image fill): an image layer (ty 2) showing the picture as an
+  // embedded PNG asset, its transform the picture → composition map of each frame (position,
+  // rotation, skew, scale; anchor at the picture's origin). The layer shows the whole picture:
+  // the path's rectangle is the picture's own for unclipped <image>s (a slice-clipped or
+  // deformed rectangle's outline is not applied).
+  json picture_layer(size_t n, double opacity) {
+    const svg::ImagePaint& im = a.frames[0].paths[n].fill.image;
+    const std::string id = "picture_" + std::to_string(assets.size());
+    const svg::Picture& pic = *im.picture;
+    assets.push_back(json{{"id", id}, {"w", pic.width}, {"h", pic.height}, {"u", ""},
+                          {"p", imageio::png_data_uri(imageio::ImageRgba8{pic.width, pic.height, pic.rgba})},
+                          {"e", 1}});
+    std::vector<json> pos, rot, skew, scale;
+    double previous = 0;
+    for (size_t f = 0; f < a.frames.size(); ++f) {
+      const svg::Affine m = svg::Affine::scale(sx, sy) * a.frames[f].paths[n].fill.image.to_canvas;
+      detail::AffineParts q = detail::decompose(m);
+      while (f > 0 && q.angle_deg - previous > 180) q.angle_deg -= 360;
+      while (f > 0 && q.angle_deg - previous < -180) q.angle_deg += 360;
+      previous = q.angle_deg;
+      pos.push_back(json::array({round_to(q.tx, 4), round_to(q.ty, 4), 0}));
+      rot.push_back(round_to(q.angle_deg, 4));
+      skew.push_back(round_to(-q.skew_deg, 4));
+      scale.push_back(json::array({round_to(q.sx * 100, 4), round_to(q.sy * 100, 4), 100}));
+    }
+    const json ks{{"a", static_value(json::array({0, 0, 0}))},
+                  {"p", animated(pos, o.interpolation, false)},
+                  {"r", animated(rot, o.interpolation, false)},
+                  {"sk", animated(skew, o.interpolation, false)},
+                  {"sa", static_value(0)},
+                  {"s", animated(scale, o.interpolation, false)},
+                  {"o", static_value(round_to(opacity * 100, 3))}};
+    const std::string name = im.id.empty() ? "picture " + std::to_string(n) : im.id;
+    return json{{"ty", 2}, {"ddd", 0}, {"ind", 0}, {"nm", name}, {"refId", id}, {"sr", 1}, {"ks", ks},
+                {"ao", 0}, {"ip", 0}, {"op", frames}, {"st", 0}, {"bm", 0}};
+  }
+
   // A precomposition asset holding `inner` (top first), and the layer that shows it faded.
   json precomp(json inner, const std::string& name_hint, double opacity) {
     const std::string id = "opacity_group_" + std::to_string(assets.size());
@@ -340,7 +378,10 @@ struct LayerBuilder {
     for (size_t i = begin; i < end;) {
       if (chains[i].size() <= depth) {
         const svg::Path& p = a.frames[0].paths[i];
-        if (p.opacity < 1 && p.fill.visible() && p.stroke.visible()) {
+        if (p.fill.kind == svg::Paint::Kind::Image && p.fill.image.picture && p.fill.image.picture->width > 0) {
+          bottom_up.push_back(picture_layer(i, p.opacity * p.fill.opacity));
+          if (p.stroke.visible()) bottom_up.push_back(path_layer(i, p.opacity, true, false));
+        } else if (p.opacity < 1 && p.fill.visible() && p.stroke.visible()) {
           // A shape layer's opacity fades the fill and the stroke one by one (the fill would show
           // through the stroke); SVG fades the element as one: a precomposition does that. Its
           // stroke and fill are two layers in it, as rlottie composites only a precomposition of

@@ -7,6 +7,7 @@
 #include "aniclipart/deform/warp_scene.h"
 
 #include <cmath>
+#include <memory>
 #include <vector>
 
 namespace aniclipart::deform {
@@ -69,6 +70,34 @@ TEST(WarpScene, WritesPointsPerFrameKeepingStructure) {
   EXPECT_DOUBLE_EQ(frames[1].paths[0].contours[1].points[3].y, 16 + 15);
   EXPECT_DOUBLE_EQ(frames[0].paths[0].contours[0].points[0].y, 1);
   EXPECT_THROW(warp_scene(s, at::zeros({1, 7, 2}, at::kDouble)), Error);
+}
+
+TEST(WarpScene, PicturesFollowTheAffineFitOfTheirRectangle) {
+  svg::Scene s;
+  s.width = s.height = 64;
+  svg::Path p;
+  svg::Contour c;
+  c.points = {{10, 10}, {30, 10}, {30, 20}, {10, 20}};
+  p.contours = {c};
+  p.fill.kind = svg::Paint::Kind::Image;
+  p.fill.image.picture = std::make_shared<svg::Picture>();
+  p.fill.image.to_canvas = {5, 0, 0, 5, 10, 10};  // a 4 × 2 picture on the rectangle
+  s.paths = {p};
+  // A shear, a non-uniform scale and a translation: exact for an affine motion.
+  const svg::Affine motion{1.5, 0.2, 0.4, 0.8, 3, -2};
+  std::vector<double> v;
+  for (const auto& q : c.points) {
+    const svg::Vec2 m = motion.apply(q);
+    v.push_back(m.x), v.push_back(m.y);
+  }
+  const auto frames = warp_scene(s, at::tensor(v, at::kDouble).reshape({1, 4, 2}));
+  const svg::Affine& g = frames[0].paths[0].fill.image.to_canvas;
+  EXPECT_EQ(frames[0].paths[0].fill.image.picture, p.fill.image.picture);  // shared, not copied
+  for (const svg::Vec2 q : {svg::Vec2{0, 0}, svg::Vec2{4, 0}, svg::Vec2{1.5, 1.7}}) {
+    const svg::Vec2 expected = motion.apply(p.fill.image.to_canvas.apply(q)), got = g.apply(q);
+    EXPECT_NEAR(got.x, expected.x, 1e-9);
+    EXPECT_NEAR(got.y, expected.y, 1e-9);
+  }
 }
 
 TEST(WarpScene, GradientsFollowTheirPathsRigidMotion) {

@@ -169,16 +169,18 @@ TEST(render_scene, agrees_with_diffvg_peer_renders_of_twemoji) {
   EXPECT_LE(mads.back(), 4.0);
 }
 
-// Openclipart files that use clip paths, masks, patterns, markers or text (found by their element
-// names), each feature's files compared with librsvg. Files that also use features still
-// unsupported (text, images, filters) are counted apart; ≥ 90% of the others must agree.
+// Openclipart files that use clip paths, masks, patterns, markers, text, images or filters (found by
+// their element names), each feature's files compared with librsvg. Files with a warning (a feature
+// still unsupported, or an image whose file is absent) are counted apart; ≥ 90% of the others must
+// agree.
 namespace {
 void feature_agreement() {
   if (!test::have_rsvg_convert()) GTEST_SKIP() << "rsvg-convert (librsvg2-bin) is not installed";
   const std::vector<std::string> all = sorted_svgs(test::openclipart_path(""));
   if (all.size() < 1000) GTEST_SKIP() << "openclipart-svg is not installed (scripts/setup.sh installs it)";
   const std::vector<std::pair<const char*, const char*>> features = {
-      {"clipPath", "<clipPath"}, {"mask", "<mask"}, {"pattern", "<pattern"}, {"marker", "<marker"}, {"text", "<text"}};
+      {"clipPath", "<clipPath"}, {"mask", "<mask"},     {"pattern", "<pattern"}, {"marker", "<marker"},
+      {"text", "<text"},         {"image", "<image"},   {"filter", "<filter"}};
   std::map<std::string, std::vector<std::string>> uses;
   for (const auto& f : all) {
     const std::string text = core::read_file(f);
@@ -216,6 +218,6 @@ void feature_agreement() {
 
 }  // namespace
 
-TEST(render_scene, agrees_with_librsvg_on_openclipart_files_with_clips_masks_patterns_markers_text) {
-  feature_agreement();  // every such file: about 900, 60 s
+TEST(render_scene, agrees_with_librsvg_on_openclipart_files_with_clips_masks_patterns_markers_text_images_filters) {
+  feature_agreement();  // every such file: about 1000, 70 s
 }

@@ -14,11 +14,13 @@ aniclipart_add_test(svg_tests
     gradients_test.cpp
     document_size_test.cpp
     read_svg_test.cpp
+    image_emitter_test.cpp
+    filter_emitter_test.cpp
     normalize_test.cpp
     write_svg_test.cpp
     scene_compare_test.cpp
     sample_corpus_test.cpp
-  DEPS aniclipart::svg pugixml::pugixml)
+  DEPS aniclipart::svg aniclipart::imageio pugixml::pugixml)
 # The tests of internal pieces (number lexer, CSS engine, style) include src/svg headers.
 target_include_directories(svg_tests PRIVATE ${PROJECT_SOURCE_DIR}/src)
 

@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <memory>
 
 #include "aniclipart/core/error.h"
 #include "aniclipart/svg/normalize.h"
@@ -166,4 +167,42 @@ TEST(write_svg, clip_paths_masks_and_viewport_clips_round_trip) {
     }
   }
   EXPECT_GT(checked, 60);
+}
+
+TEST(write_svg, pictures_are_written_as_png_patterns_that_read_back_to_the_same_picture) {
+  auto pic = std::make_shared<Picture>();
+  pic->width = 3, pic->height = 2;
+  for (int k = 0; k < 6; ++k) pic->rgba.insert(pic->rgba.end(), {uint8_t(40 * k), 200, uint8_t(255 - 40 * k), 255});
+  Scene s;
+  s.width = s.height = 50;
+  Path p;
+  p.id = "photo";
+  p.element = "image";
+  Contour c;
+  const Affine m{8, 1, -2, 9, 12, 7};
+  const Vec2 corners[5] = {{0, 0}, {3, 0}, {3, 2}, {0, 2}, {0, 0}};
+  c.points.push_back(m.apply(corners[0]));
+  for (int i = 1; i < 5; ++i) {
+    const Vec2 a = m.apply(corners[i - 1]), b = m.apply(corners[i]);
+    c.points.push_back(a + (1.0 / 3) * (b - a));
+    c.points.push_back(a + (2.0 / 3) * (b - a));
+    c.points.push_back(b);
+  }
+  c.closed = true;
+  p.contours = {c};
+  p.fill.kind = Paint::Kind::Image;
+  p.fill.image = ImagePaint{"photo", pic, m, true};
+  s.paths = {p};
+  const std::string text = write_svg(s);
+  EXPECT_NE(text.find("<pattern id=\"aniclipart-image-0\""), std::string::npos) << text;
+  EXPECT_NE(text.find("href=\"data:image/png;base64,"), std::string::npos);
+  const Scene back = read_svg_string(text, "written.svg");
+  const Path* found = nullptr;
+  for (const Path& q : back.paths)
+    if (q.fill.kind == Paint::Kind::Image) found = &q;
+  ASSERT_NE(found, nullptr);
+  ASSERT_TRUE(found->fill.image.picture);
+  EXPECT_EQ(found->fill.image.picture->rgba, pic->rgba);
+  const Affine& r = found->fill.image.to_canvas;
+  for (double v : {r.a - m.a, r.b - m.b, r.c - m.c, r.d - m.d, r.e - m.e, r.f - m.f}) EXPECT_NEAR(v, 0, 1e-9);
 }

@@ -1,6 +1,8 @@
 #include "aniclipart/vector_anim/lottie.h"
 
 #include <gtest/gtest.h>
+
+#include <memory>
 #include <zip.h>
 
 #include <cstdio>
@@ -381,6 +383,45 @@ TEST(lottie_json, rlottie_render_matches_our_frames) {
                 worst * 255, shifted * 255);
     EXPECT_GT(shifted, 3.0 / 255) << file;
   }
+}
+
+// A 4 × 3 picture of distinct colours under a rotation, skew and non-uniform scale that change
+// per frame: rlottie draws the image layer where our renderer draws the picture paint.
+TEST(lottie_json, pictures_are_image_layers_that_rlottie_draws_where_we_do) {
+  auto pic = std::make_shared<svg::Picture>();
+  pic->width = 4, pic->height = 3;
+  for (int k = 0; k < 12; ++k)
+    pic->rgba.insert(pic->rgba.end(), {uint8_t(40 + 18 * k), uint8_t(255 - 20 * k), uint8_t(k % 2 ? 230 : 20), 255});
+  VectorAnimation a;
+  a.fps = 12;
+  for (int f = 0; f < 3; ++f) {
+    svg::Scene s;
+    s.width = s.height = 96;
+    const double t = 0.3 * f;
+    const svg::Affine m = svg::Affine::translate(40 + 4 * f, 20) *
+                          svg::Affine{std::cos(t), std::sin(t), -std::sin(t), std::cos(t), 0, 0} *
+                          svg::Affine{1, 0, 0.25 * f, 1, 0, 0} * svg::Affine::scale(12, 14);
+    svg::Path p = square("pic", 0, 0, 1, {0, 0, 0, 1});
+    for (auto& v : p.contours[0].points) v = (m * svg::Affine::scale(4, 3)).apply(v);
+    p.fill.kind = svg::Paint::Kind::Image;
+    p.fill.image.picture = pic;
+    p.fill.image.to_canvas = m;
+    s.paths.push_back(p);
+    a.frames.push_back(s);
+  }
+  const std::string text = lottie_json(a);
+  const json j = json::parse(text);
+  ASSERT_EQ(j["assets"].size(), 1u);
+  EXPECT_EQ(j["assets"][0]["p"].get<std::string>().rfind("data:image/png;base64,", 0), 0u);
+  EXPECT_EQ(j["layers"][0]["ty"], 2);
+  for (int f = 0; f < 3; ++f) {
+    const test::RgbImage ours = test::render_ours(a.frames[static_cast<size_t>(f)]);
+    const test::RgbImage theirs = test::render_rlottie(text, f, ours.width, ours.height);
+    // Bilinear (ours) against rlottie's sampling: the edges of 12-px texels differ, the rest agrees.
+    EXPECT_LE(test::mean_abs_diff(ours, theirs), 6.0 / 255) << "frame " << f;
+  }
+  // The check can fail: frame 0 against frame 2.
+  EXPECT_GT(test::mean_abs_diff(test::render_ours(a.frames[0]), test::render_rlottie(text, 2, 96, 96)), 6.0 / 255);
 }
 
 std::string spec_package() {

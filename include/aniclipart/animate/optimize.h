@@ -23,6 +23,7 @@
 #include "aniclipart/animate/animate_options.h"
 #include "aniclipart/motion/loop_schedule.h"
 #include "aniclipart/raster/rasterize.h"
+#include "aniclipart/raster/rasterize_filtered.h"
 
 namespace aniclipart::animate {
 
@@ -51,6 +52,8 @@ struct AnimateProblem {
   anim::Deformer deformer;             ///< unused for DeformMethod::None
   raster::RasterLayout layout;         ///< render_size × render_size, transparent background
   at::Tensor colors;                   ///< #L by 4 float32 layer colours
+  bool filtered = false;               ///< the scene has filter effects: rendered by stages instead
+  raster::FilteredLayout stages;       ///< filtered scenes (raster::rasterize_filtered)
   double scale_x = 1, scale_y = 1;     ///< canvas px → render px
   motion::LoopSchedule schedule;       ///< N frames → Q poses
   at::Tensor pose_times;               ///< #Q float64

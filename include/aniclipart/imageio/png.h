@@ -16,6 +16,9 @@ struct ImageRgba8 {
 /// Encodes `image` as PNG bytes (RGBA, 8 bits per channel).
 std::string encode_png(const ImageRgba8& image);
 
+/// `image` as a "data:image/png;base64,…" URI (SVG <image> href, Lottie image assets).
+std::string png_data_uri(const ImageRgba8& image);
+
 /// Writes `image` to `path` atomically (temporary file, then rename). Throws Error(BadInput) naming
 /// the path if it cannot be written.
 void write_png(const std::string& path, const ImageRgba8& image);

@@ -132,13 +132,22 @@ struct Contour {
   size_t segment_count() const { return points.empty() ? 0 : (points.size() - 1) / 3; }
 };
 
-/// One filter primitive (feGaussianBlur, feOffset, feFlood, feMerge), resolved to canvas pixels.
+/// One filter primitive (feGaussianBlur, feOffset, feFlood, feMerge, feComposite, feColorMatrix,
+/// feBlend), resolved to canvas pixels.
 struct FilterPrimitive {
-  enum class Type { GaussianBlur, Offset, Flood, Merge };
+  enum class Type { GaussianBlur, Offset, Flood, Merge, Composite, ColorMatrix, Blend };
+  /// feComposite operators.
+  enum class Operator { Over, In, Out, Atop, Xor, Arithmetic };
+  /// feBlend modes (SVG 1.1's five and the other CSS Compositing modes).
+  enum class BlendMode {
+    Normal, Multiply, Screen, Darken, Lighten, Overlay, ColorDodge, ColorBurn, HardLight, SoftLight,
+    Difference, Exclusion, Hue, Saturation, Color, Luminosity
+  };
   static constexpr int kSourceGraphic = -1, kSourceAlpha = -2;
   Type type = Type::GaussianBlur;
   /// Inputs: kSourceGraphic, kSourceAlpha or the index of an earlier primitive (Merge: any
-  /// number, bottom first; Blur and Offset: one; Flood: none).
+  /// number, bottom first; Blur, Offset, ColorMatrix: one; Composite and Blend: in, in2; Flood:
+  /// none).
   std::vector<int> inputs;
   /// The primitive subregion, canvas pixels relative to the filter region's top-left corner;
   /// absent: the whole filter region.
@@ -147,6 +156,12 @@ struct FilterPrimitive {
   double std_dev_x = 0, std_dev_y = 0;  ///< GaussianBlur, canvas pixels (0: no blur that way)
   Vec2 offset;                          ///< Offset (dx, dy), canvas pixels
   Rgba flood{0, 0, 0, 1};               ///< Flood colour, alpha including flood-opacity
+  Operator composite = Operator::Over;  ///< Composite: in `op` in2
+  double k1 = 0, k2 = 0, k3 = 0, k4 = 0;  ///< Composite Arithmetic: k1·i1·i2 + k2·i1 + k3·i2 + k4
+  /// ColorMatrix: 4 × 5 row-major on the un-premultiplied (R, G, B, A, 1); every type (matrix,
+  /// saturate, hueRotate, luminanceToAlpha) resolved to its matrix.
+  std::vector<double> matrix;
+  BlendMode blend = BlendMode::Normal;  ///< Blend: in over in2 with this mode
   bool linear_rgb = true;               ///< color-interpolation-filters: linearRGB (the default) or sRGB
 };
 
