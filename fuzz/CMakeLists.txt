@@ -16,8 +16,12 @@ endfunction()
 
 aniclipart_add_fuzzer(safetensors_fuzz aniclipart_models)
 
-# The SVG importer: its own sources are instrumented too, so that coverage guides the fuzzer.
-if(TARGET aniclipart_svg AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/svg_parser_fuzz.cpp)
-  target_compile_options(aniclipart_svg PRIVATE -fsanitize=fuzzer-no-link,address,undefined)
+# The SVG importer and the plain renderer: their own sources are instrumented too (the picture
+# decoders' module as well), so that coverage guides the fuzzer.
+if(TARGET aniclipart_svg AND TARGET aniclipart_raster_core AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/svg_parser_fuzz.cpp)
+  foreach(lib aniclipart_svg aniclipart_raster_core aniclipart_imageio)
+    target_compile_options(${lib} PRIVATE -fsanitize=fuzzer-no-link,address,undefined)
+  endforeach()
   aniclipart_add_fuzzer(svg_parser_fuzz aniclipart_svg)
+  target_link_libraries(svg_parser_fuzz PRIVATE aniclipart_raster_core)
 endif()

@@ -1,10 +1,12 @@
-// libFuzzer target for the SVG importer: any byte string must either parse or throw
-// aniclipart::Error; anything else (crash, hang, sanitizer report, other exception) is a bug.
+// libFuzzer target for the SVG importer (and the plain renderer behind it: pictures, filters,
+// masks): any byte string must either parse or throw aniclipart::Error; anything else (crash, hang,
+// sanitizer report, other exception) is a bug.
 #include <cstddef>
 #include <cstdint>
 #include <string>
 
 #include "aniclipart/core/error.h"
+#include "aniclipart/raster/render_rgba.h"
 #include "aniclipart/svg/normalize.h"
 #include "aniclipart/svg/read_svg.h"
 #include "aniclipart/svg/write_svg.h"
@@ -23,6 +25,11 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     aniclipart::svg::NormalizeOptions n;
     n.max_segment_length = 50;
     (void)aniclipart::svg::normalize(scene, n);
+    // Render it small (pictures, filters, masks through the plain renderer).
+    aniclipart::raster::RenderOptions r;
+    r.width = r.height = 32;
+    r.view = aniclipart::svg::Affine::scale(32 / scene.width, 32 / scene.height);
+    (void)aniclipart::raster::render_scene_rgba(scene, r);
   } catch (const aniclipart::Error&) {
   }
   return 0;

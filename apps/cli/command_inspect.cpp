@@ -156,7 +156,16 @@ void run_inspect(const std::string& input, bool json) {
       const char* role = g.role == svg::OpacityGroup::Role::Content     ? "content"
                          : g.role == svg::OpacityGroup::Role::MaskAlpha ? "mask-alpha"
                                                                         : "mask-luminance";
-      j["opacity_groups"].push_back({{"id", g.id}, {"opacity", g.opacity}, {"parent", g.parent}, {"role", role}});
+      nlohmann::json og{{"id", g.id}, {"opacity", g.opacity}, {"parent", g.parent}, {"role", role}};
+      if (g.filter >= 0 && g.filter < static_cast<int>(scene.filters.size())) {
+        static const char* const kTypes[] = {"feGaussianBlur", "feOffset",      "feFlood", "feMerge",
+                                             "feComposite",    "feColorMatrix", "feBlend"};
+        nlohmann::json prims = nlohmann::json::array();
+        for (const auto& p : scene.filters[static_cast<size_t>(g.filter)].primitives)
+          prims.push_back(kTypes[static_cast<int>(p.type)]);
+        og["filter"] = {{"id", scene.filters[static_cast<size_t>(g.filter)].id}, {"primitives", prims}};
+      }
+      j["opacity_groups"].push_back(std::move(og));
     }
     std::cout << j.dump(2) << "\n";
     return;
@@ -166,6 +175,9 @@ void run_inspect(const std::string& input, bool json) {
             << text.str() << "opacity groups: " << scene.opacity_groups.size() << " (of them masks: "
             << std::count_if(scene.opacity_groups.begin(), scene.opacity_groups.end(),
                              [](const svg::OpacityGroup& g) { return g.role != svg::OpacityGroup::Role::Content; })
+            << ", filtered: "
+            << std::count_if(scene.opacity_groups.begin(), scene.opacity_groups.end(),
+                             [](const svg::OpacityGroup& g) { return g.filter >= 0; })
             << ")\n"
             << "totals: paths=" << scene.paths.size() << " contours=" << contours << " segments=" << segments
             << " points=" << points << "\n"

@@ -43,6 +43,8 @@ struct PaintParams {
 ANICLIPART_HD inline void sample_texels(const float* texels, int w, int h, bool smooth, double u, double v,
                                         float out[4]) {
   auto clampi = [](int i, int n) { return i < 0 ? 0 : (i >= n ? n - 1 : i); };
+  if (u != u) u = 0;  // NaN (a degenerate map): any texel, never an out-of-range index
+  if (v != v) v = 0;
   if (!smooth) {
     const double fu = std::floor(u), fv = std::floor(v);
     const int i = clampi(fu < -1e9 ? -1 : (fu > 1e9 ? w : static_cast<int>(fu)), w);

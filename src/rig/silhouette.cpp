@@ -21,6 +21,11 @@ cv::Mat as_mat(const Mask& m) {
 
 svg::Paint opaque(const svg::Paint& p) {
   if (!p.visible()) return svg::Paint{};
+  if (p.kind == svg::Paint::Kind::Image) {  // a picture's own alpha outlines it (a PNG sticker)
+    svg::Paint q = p;
+    q.opacity = 1;
+    return q;
+  }
   svg::Paint q;
   q.kind = svg::Paint::Kind::Solid;
   q.color = {0, 0, 0, 1};
@@ -73,7 +78,8 @@ Mask render_silhouette(const svg::Scene& scene, const std::vector<int>& paths, c
   // chosen paths are painted opaque.
   using Role = svg::OpacityGroup::Role;
   const auto& groups = scene.opacity_groups;
-  for (const auto& g : groups) s.opacity_groups.push_back({g.id, 1, g.parent, g.role, g.depth});
+  // Filters do not count: a drop shadow or a glow is not part of the shape.
+  for (const auto& g : groups) s.opacity_groups.push_back({g.id, 1, g.parent, g.role, g.depth, -1});
   auto mask_of = [&](int path) {  // a mask group enclosing the path, or −1
     for (int g = scene.paths[path].opacity_group; g >= 0 && g < static_cast<int>(groups.size()); g = groups[g].parent)
       if (groups[g].role != Role::Content) return g;

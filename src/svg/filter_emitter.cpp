@@ -106,7 +106,7 @@ void SceneBuilder::with_filter(const pugi::xml_node& el, Frame& f, double opacit
     }
   }
   const size_t first_path = scene_.paths.size();
-  opacity_stack_.push_back({filter.attribute("id").value(), static_cast<float>(opacity), -1,
+  opacity_stack_.push_back({el.attribute("id").value(), static_cast<float>(opacity), -1,
                             OpacityGroup::Role::Content, static_cast<int>(groups_.size())});
   content();
   const int group = opacity_stack_.back().index;

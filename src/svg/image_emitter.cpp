@@ -12,6 +12,7 @@
 #include "aniclipart/core/error.h"
 #include "aniclipart/imageio/decode_image.h"
 #include "aniclipart/svg/document_size.h"
+#include "aniclipart/svg/parse_transform.h"
 #include "svg/scene_builder.h"
 #include "svg/xml_names.h"
 
@@ -135,6 +136,12 @@ void SceneBuilder::render_image(const pugi::xml_node& el, const Frame& f) {
     warnings_.add("<image> data above 64 MiB not drawn");
     return;
   }
+  // Document budgets (many <image>s of one big file): 256 MiB read, 4 × max_image_pixels decoded.
+  image_bytes_read_ += static_cast<double>(bytes.size());
+  if (image_bytes_read_ > double(kMaxImageBytes) * 4) {
+    warnings_.add("<image>s beyond 256 MiB of picture data in the document not drawn");
+    return;
+  }
   const std::string id = el.attribute("id").value();
   const std::string name = file.empty() ? where(el) + " (embedded image)" : file;
   imageio::ImageFormat format = imageio::sniff_image_format(bytes);
@@ -166,6 +173,11 @@ void SceneBuilder::render_image(const pugi::xml_node& el, const Frame& f) {
       vector = true;
     } else {
       imageio::ImageRgba8 img = imageio::decode_raster_image(bytes, name, options_.max_image_pixels);
+      image_pixels_ += static_cast<double>(img.width) * img.height;
+      if (image_pixels_ > 4 * options_.max_image_pixels) {
+        warnings_.add("<image>s beyond the document's picture budget not drawn");
+        return;
+      }
       picture = std::make_shared<Picture>();
       picture->width = img.width;
       picture->height = img.height;
@@ -235,6 +247,43 @@ void SceneBuilder::render_image(const pugi::xml_node& el, const Frame& f) {
   p.opacity = static_cast<float>(f.style.opacity);
   p.opacity_group = materialize_opacity_groups();
   scene_.paths.push_back(std::move(p));
+}
+
+bool SceneBuilder::picture_paint(const pugi::xml_node& pattern, const Affine& ctm, Paint& out) {
+  std::shared_ptr<const Picture>& cached = pictures_[pattern.internal_object()];
+  if (!cached) {
+    pugi::xml_node image;
+    for (pugi::xml_node c = pattern.first_child(); c && !image; c = c.next_sibling())
+      if (c.type() == pugi::node_element && svg_element_name(c) == "image") image = c;
+    const std::string href = image ? href_of(image) : std::string();
+    std::string bytes, file;
+    if (href.compare(0, 5, "data:") != 0 || !image_bytes(href, bytes, file)) return false;
+    try {
+      imageio::ImageRgba8 img = imageio::decode_raster_image(bytes, where(image), options_.max_image_pixels);
+      auto pic = std::make_shared<Picture>();
+      pic->width = img.width;
+      pic->height = img.height;
+      pic->rgba = std::move(img.pixels);
+      cached = std::move(pic);
+    } catch (const Error& e) {
+      warnings_.add(str_cat("picture pattern that cannot be decoded not drawn (", e.what(), ")"));
+      return false;
+    }
+  }
+  Affine t;
+  if (const pugi::xml_attribute a = pattern.attribute("patternTransform"))
+    if (!parse_transform(a.value(), t)) t = Affine{};
+  out.kind = Paint::Kind::Image;
+  out.image.id = pattern.attribute("aniclipart:id").value();
+  out.image.picture = cached;
+  out.image.to_canvas = ctm * t;
+  out.image.smooth = true;
+  for (pugi::xml_node c = pattern.first_child(); c; c = c.next_sibling())
+    if (c.type() == pugi::node_element && svg_element_name(c) == "image") {
+      const std::string r = c.attribute("image-rendering").value();
+      out.image.smooth = !(r == "optimizeSpeed" || r == "pixelated" || r == "crisp-edges");
+    }
+  return true;
 }
 
 // Appends the paths and groups of `sub` (a document an <image> shows) mapped by `t`, inside the

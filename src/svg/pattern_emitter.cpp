@@ -31,6 +31,7 @@ pugi::xml_node SceneBuilder::pattern_of(const PaintSpec& spec) const {
   if (spec.kind != PaintSpec::Kind::Url) return {};
   const auto it = ids_.find(spec.url);
   if (it == ids_.end() || svg_element_name(it->second) != "pattern") return {};
+  if (it->second.attribute("aniclipart:picture")) return {};  // a picture paint (resolve_paint)
   return it->second;
 }
 

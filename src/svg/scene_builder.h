@@ -89,6 +89,8 @@ class SceneBuilder {
   bool image_bytes(const std::string& href, std::string& bytes, std::string& file);
   void render_image(const pugi::xml_node& el, const Frame& f);
   void embed_scene(const Scene& sub, const Affine& t);
+  /// A pattern written by write_svg for a picture paint (aniclipart:picture) back to that paint.
+  bool picture_paint(const pugi::xml_node& pattern, const Affine& ctm, Paint& out);
   // Markers (marker_emitter.cpp).
   bool has_markers(const std::string& name, const ComputedStyle& style) const;
   void render_markers(const std::vector<Contour>& contours, const Frame& f);
@@ -134,6 +136,9 @@ class SceneBuilder {
   std::vector<PositionRange> positions_;       ///< the <text> being laid out: elements with x/y/dx/dy
   const std::vector<std::vector<char>>* vertex_ends_ = nullptr;  ///< the path being emitted (markers)
   bool emitting_clip_ = false;              ///< emit(): a clipPath child (opaque black, clip-rule)
+  std::unordered_map<const void*, std::shared_ptr<const Picture>> pictures_;  ///< decoded picture patterns
+  double image_bytes_read_ = 0;             ///< <image> data read so far (the document budget)
+  double image_pixels_ = 0;                 ///< pictures decoded so far, pixels
   size_t visited_ = 0;
   size_t points_ = 0;
 };

@@ -138,6 +138,7 @@ Paint SceneBuilder::resolve_paint(const PaintSpec& spec, double opacity, const s
     }
     return p;
   }
+  if (it != ids_.end() && it->second.attribute("aniclipart:picture") && picture_paint(it->second, f.ctm, p)) return p;
   if (it != ids_.end()) {
     const char* n = it->second.name();
     if (std::strncmp(n, "svg:", 4) == 0) n += 4;

@@ -3,6 +3,7 @@
 #include "aniclipart/imageio/png.h"
 #include "aniclipart/svg/length.h"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <map>
@@ -134,7 +135,7 @@ void write_image_pattern(std::string& o, const ImagePaint& im, const std::string
     data = imageio::png_data_uri(imageio::ImageRgba8{pic.width, pic.height, pic.rgba});
   }
   const Affine& m = im.to_canvas;
-  o += "<pattern id=\"" + xml_id + "\" aniclipart:id=\"" + escape(im.id) +
+  o += "<pattern id=\"" + xml_id + "\" aniclipart:picture=\"\" aniclipart:id=\"" + escape(im.id) +
        "\" patternUnits=\"userSpaceOnUse\" x=\"0\" y=\"0\" width=\"" + num(pic.width) + "\" height=\"" +
        num(pic.height) + "\" patternTransform=\"matrix(" + num(m.a) + " " + num(m.b) + " " + num(m.c) + " " +
        num(m.d) + " " + num(m.e) + " " + num(m.f) + ")\">\n";
@@ -268,6 +269,84 @@ std::vector<Frame> frames_of(const Path& p, const Scene& s, const std::vector<in
 
 std::string mask_id(size_t group, const std::string& prefix) { return prefix + "aniclipart-mask-" + std::to_string(group); }
 
+std::string filter_id(size_t group, const std::string& prefix) {
+  return prefix + "aniclipart-filter-" + std::to_string(group);
+}
+
+// The <filter> of filtered group g, in canvas pixels (user space of the written document): its
+// region is the group's control-point box grown by the filter's margins, primitives in
+// userSpaceOnUse units with explicit subregions, results named r0, r1, ….
+void write_filter(std::string& o, const Scene& s, size_t g, const std::string& prefix) {
+  const Filter& f = s.filters[static_cast<size_t>(s.opacity_groups[g].filter)];
+  double x0 = 1e300, y0 = 1e300, x1 = -1e300, y1 = -1e300;
+  for (const Path& p : s.paths) {
+    bool inside = false;
+    for (int k = p.opacity_group, guard = 0; k >= 0 && guard < 100000; k = s.opacity_groups[static_cast<size_t>(k)].parent, ++guard)
+      inside |= k == static_cast<int>(g);
+    if (!inside) continue;
+    for (const Contour& c : p.contours)
+      for (const Vec2& v : c.points) x0 = std::min(x0, v.x), y0 = std::min(y0, v.y), x1 = std::max(x1, v.x), y1 = std::max(y1, v.y);
+  }
+  if (x0 > x1) x0 = y0 = x1 = y1 = 0;
+  x0 -= f.grow_left, y0 -= f.grow_top, x1 += f.grow_right, y1 += f.grow_bottom;
+  o += "<filter id=\"" + filter_id(g, prefix) + "\" aniclipart:id=\"" + escape(f.id) +
+       "\" filterUnits=\"userSpaceOnUse\" primitiveUnits=\"userSpaceOnUse\" x=\"" + num(x0) + "\" y=\"" + num(y0) +
+       "\" width=\"" + num(x1 - x0) + "\" height=\"" + num(y1 - y0) + "\">\n";
+  auto input = [](int k) {
+    return k == FilterPrimitive::kSourceAlpha ? std::string("SourceAlpha")
+           : k < 0                            ? std::string("SourceGraphic")
+                                              : "r" + std::to_string(k);
+  };
+  using T = FilterPrimitive::Type;
+  static const char* const kOperators[] = {"over", "in", "out", "atop", "xor", "arithmetic"};
+  static const char* const kModes[] = {"normal",     "multiply",   "screen",     "darken",     "lighten",
+                                       "overlay",    "color-dodge", "color-burn", "hard-light", "soft-light",
+                                       "difference", "exclusion",  "hue",        "saturation", "color",
+                                       "luminosity"};
+  for (size_t k = 0; k < f.primitives.size(); ++k) {
+    const FilterPrimitive& p = f.primitives[k];
+    const char* name = p.type == T::GaussianBlur ? "feGaussianBlur" : p.type == T::Offset ? "feOffset"
+                       : p.type == T::Flood      ? "feFlood"        : p.type == T::Merge  ? "feMerge"
+                       : p.type == T::Composite  ? "feComposite"    : p.type == T::ColorMatrix ? "feColorMatrix"
+                                                                                           : "feBlend";
+    o += std::string("  <") + name + " result=\"r" + std::to_string(k) + "\" color-interpolation-filters=\"" +
+         (p.linear_rgb ? "linearRGB" : "sRGB") + "\"";
+    if (p.has_subregion)
+      o += " x=\"" + num(x0 + p.sub_x0) + "\" y=\"" + num(y0 + p.sub_y0) + "\" width=\"" + num(p.sub_x1 - p.sub_x0) +
+           "\" height=\"" + num(p.sub_y1 - p.sub_y0) + "\"";
+    if (p.type != T::Flood && p.type != T::Merge && !p.inputs.empty()) o += " in=\"" + input(p.inputs[0]) + "\"";
+    if ((p.type == T::Composite || p.type == T::Blend) && p.inputs.size() > 1) o += " in2=\"" + input(p.inputs[1]) + "\"";
+    switch (p.type) {
+      case T::GaussianBlur: o += " stdDeviation=\"" + num(p.std_dev_x) + " " + num(p.std_dev_y) + "\"/>\n"; break;
+      case T::Offset: o += " dx=\"" + num(p.offset.x) + "\" dy=\"" + num(p.offset.y) + "\"/>\n"; break;
+      case T::Flood: {
+        Rgba c = p.flood;
+        const float a = c.a;
+        c.a = 1;
+        o += " flood-color=\"" + rgb_text(c) + "\" flood-opacity=\"" + num(static_cast<double>(a)) + "\"/>\n";
+        break;
+      }
+      case T::Composite:
+        o += std::string(" operator=\"") + kOperators[static_cast<int>(p.composite)] + "\" k1=\"" + num(p.k1) +
+             "\" k2=\"" + num(p.k2) + "\" k3=\"" + num(p.k3) + "\" k4=\"" + num(p.k4) + "\"/>\n";
+        break;
+      case T::ColorMatrix: {
+        o += " type=\"matrix\" values=\"";
+        for (size_t i = 0; i < p.matrix.size(); ++i) o += (i ? " " : "") + num(p.matrix[i]);
+        o += "\"/>\n";
+        break;
+      }
+      case T::Blend: o += std::string(" mode=\"") + kModes[static_cast<int>(p.blend)] + "\"/>\n"; break;
+      case T::Merge:
+        o += ">\n";
+        for (int in : p.inputs) o += "    <feMergeNode in=\"" + input(in) + "\"/>\n";
+        o += "  </feMerge>\n";
+        break;
+    }
+  }
+  o += "</filter>\n";
+}
+
 }  // namespace
 
 std::string path_data(const std::vector<Contour>& contours) {
@@ -280,6 +359,7 @@ std::string write_svg(const Scene& scene) { return write_svg(scene, SvgWriteHook
 
 std::string write_svg(const Scene& scene, const SvgWriteHooks& hooks) {
   GradientTable table;
+  std::vector<size_t> filtered;  // groups written with a filter
   std::string body = hooks.body_prefix;
   std::vector<Frame> open;
   const std::vector<int> masks = mask_children(scene);
@@ -313,6 +393,10 @@ std::string write_svg(const Scene& scene, const SvgWriteHooks& hooks) {
         }
         if (og && (fr.kind == Frame::Opacity || og->opacity != 1))
           body += " opacity=\"" + num(static_cast<double>(og->opacity)) + "\"";
+        if (og && og->filter >= 0 && og->filter < static_cast<int>(scene.filters.size())) {
+          body += " filter=\"url(#" + filter_id(static_cast<size_t>(fr.group), hooks.id_prefix) + ")\"";
+          filtered.push_back(static_cast<size_t>(fr.group));
+        }
         body += ">\n";
       }
       open.push_back(fr);
@@ -355,13 +439,14 @@ std::string write_svg(const Scene& scene, const SvgWriteHooks& hooks) {
   o += "<svg xmlns=\"http://www.w3.org/2000/svg\" xmlns:aniclipart=\"urn:aniclipart:svg\" width=\"" + w +
        "\" height=\"" + h + "\"" +
        (float_px ? " viewBox=\"0 0 " + num(scene.width) + " " + num(scene.height) + "\"" : std::string()) + ">\n";
-  if (!table.texts.empty()) {
+  if (!table.texts.empty() || !filtered.empty()) {
     o += "<defs>\n";
     for (size_t i = 0; i < table.texts.size(); ++i) {
       std::string t = table.texts[i];
       t.replace(t.find("@ID@"), 4, table.id(i, hooks.id_prefix));
       o += t;
     }
+    for (size_t g : filtered) write_filter(o, scene, g, hooks.id_prefix);
     o += "</defs>\n";
   }
   o += body;

@@ -1,5 +1,6 @@
 #include "aniclipart/vector_anim/animated_svg.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -118,7 +119,7 @@ std::string transform_animation(const VectorAnimation& a, size_t i, bool stroke,
     const svg::Affine& m = get(paint_of(a.frames[f]));
     if (!(std::abs(m.det()) > 0) || !std::isfinite(m.det()))
       throw usage_error(str_cat("frame ", f, ", path ", i, ": singular ", stroke ? "stroke" : "fill", " ",
-                                attribute));
+                                std::string(attribute) == "gradientTransform" ? "gradient" : "picture", " transform"));
     parts.push_back(detail::decompose(m));
   }
   // Unwrap the rotation so that linear interpolation turns the short way.
@@ -174,7 +175,23 @@ std::string animated_svg(const VectorAnimation& animation, const AnimatedSvgOpti
   hooks.gradient_children = [&](size_t i, bool stroke) {
     return gradient_animation(a, i, stroke, tm, options.interpolation);
   };
-  return svg::write_svg(a.frames[0], hooks);
+  // A filter region is written once: make frame 0's cover the content of every frame.
+  svg::Scene first = a.frames[0];
+  for (size_t g = 0; g < first.opacity_groups.size(); ++g) {
+    const int fi = first.opacity_groups[g].filter;
+    if (fi < 0 || fi >= static_cast<int>(first.filters.size())) continue;
+    double u[4] = {1e300, 1e300, -1e300, -1e300}, b0[4] = {0, 0, 0, 0};
+    for (size_t f = 0; f < a.frames.size(); ++f) {
+      double b[4];
+      if (!detail::group_points_box(a.frames[f], static_cast<int>(g), b)) continue;
+      if (f == 0) std::copy(b, b + 4, b0);
+      u[0] = std::min(u[0], b[0]), u[1] = std::min(u[1], b[1]), u[2] = std::max(u[2], b[2]), u[3] = std::max(u[3], b[3]);
+    }
+    if (u[0] > u[2]) continue;
+    svg::Filter& fl = first.filters[static_cast<size_t>(fi)];
+    fl.grow_left += b0[0] - u[0], fl.grow_top += b0[1] - u[1], fl.grow_right += u[2] - b0[2], fl.grow_bottom += u[3] - b0[3];
+  }
+  return svg::write_svg(first, hooks);
 }
 
 void write_animated_svg(const std::string& path, const VectorAnimation& animation, const AnimatedSvgOptions& options) {

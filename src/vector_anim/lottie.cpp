@@ -284,40 +284,55 @@ struct LayerBuilder {
   }
 
   // A picture path (svg::Paint::Kind::Image fill): an image layer (ty 2) showing the picture as an
-  // embedded PNG asset, its transform the picture → composition map of each frame (position,
-  // rotation, skew, scale; anchor at the picture's origin). The layer shows the whole picture:
-  // the path's rectangle is the picture's own for unclipped <image>s (a slice-clipped or
-  // deformed rectangle's outline is not applied).
-  json picture_layer(size_t n, double opacity) {
+  // embedded PNG asset, under a null layer (ty 3) it is parented to. Each frame's picture →
+  // composition map M = T · R(φ) · diag(σ1, σ2) · R(θ) (the 2 × 2 SVD in closed form; σ2 < 0 for
+  // a reflection): the null layer carries T · R(φ) · diag(σ1, σ2), the image layer R(θ) — no
+  // skew property is needed (players differ on it). The layer shows the whole picture: the outline
+  // of a slice-clipped or deformed rectangle is not applied. Returns {image layer, null layer}
+  // (bottom first); `layers` links the parent once the indices are known.
+  std::vector<json> picture_layers(size_t n, double opacity) {
     const svg::ImagePaint& im = a.frames[0].paths[n].fill.image;
     const std::string id = "picture_" + std::to_string(assets.size());
     const svg::Picture& pic = *im.picture;
     assets.push_back(json{{"id", id}, {"w", pic.width}, {"h", pic.height}, {"u", ""},
                           {"p", imageio::png_data_uri(imageio::ImageRgba8{pic.width, pic.height, pic.rgba})},
                           {"e", 1}});
-    std::vector<json> pos, rot, skew, scale;
-    double previous = 0;
+    std::vector<json> pos, outer_rot, scale, inner_rot;
+    double prev_phi = 0, prev_theta = 0;
     for (size_t f = 0; f < a.frames.size(); ++f) {
       const svg::Affine m = svg::Affine::scale(sx, sy) * a.frames[f].paths[n].fill.image.to_canvas;
-      detail::AffineParts q = detail::decompose(m);
-      while (f > 0 && q.angle_deg - previous > 180) q.angle_deg -= 360;
-      while (f > 0 && q.angle_deg - previous < -180) q.angle_deg += 360;
-      previous = q.angle_deg;
-      pos.push_back(json::array({round_to(q.tx, 4), round_to(q.ty, 4), 0}));
-      rot.push_back(round_to(q.angle_deg, 4));
-      skew.push_back(round_to(-q.skew_deg, 4));
-      scale.push_back(json::array({round_to(q.sx * 100, 4), round_to(q.sy * 100, 4), 100}));
+      const double e = (m.a + m.d) / 2, ff = (m.a - m.d) / 2, g = (m.b + m.c) / 2, h = (m.b - m.c) / 2;
+      const double q = std::hypot(e, h), r = std::hypot(ff, g);
+      const double a1 = std::atan2(g, ff), a2 = std::atan2(h, e);
+      double theta = (a2 - a1) / 2 * 180 / M_PI, phi = (a2 + a1) / 2 * 180 / M_PI;
+      if (f > 0) {
+        while (theta - prev_theta > 180) theta -= 360;
+        while (theta - prev_theta < -180) theta += 360;
+        while (phi - prev_phi > 180) phi -= 360;
+        while (phi - prev_phi < -180) phi += 360;
+      }
+      prev_theta = theta, prev_phi = phi;
+      pos.push_back(json::array({round_to(m.e, 4), round_to(m.f, 4), 0}));
+      outer_rot.push_back(round_to(phi, 4));
+      inner_rot.push_back(round_to(theta, 4));
+      scale.push_back(json::array({round_to((q + r) * 100, 4), round_to((q - r) * 100, 4), 100}));
     }
-    const json ks{{"a", static_value(json::array({0, 0, 0}))},
-                  {"p", animated(pos, o.interpolation, false)},
-                  {"r", animated(rot, o.interpolation, false)},
-                  {"sk", animated(skew, o.interpolation, false)},
-                  {"sa", static_value(0)},
-                  {"s", animated(scale, o.interpolation, false)},
-                  {"o", static_value(round_to(opacity * 100, 3))}};
     const std::string name = im.id.empty() ? "picture " + std::to_string(n) : im.id;
-    return json{{"ty", 2}, {"ddd", 0}, {"ind", 0}, {"nm", name}, {"refId", id}, {"sr", 1}, {"ks", ks},
-                {"ao", 0}, {"ip", 0}, {"op", frames}, {"st", 0}, {"bm", 0}};
+    const json null_ks{{"a", static_value(json::array({0, 0, 0}))},
+                       {"p", animated(pos, o.interpolation, false)},
+                       {"r", animated(outer_rot, o.interpolation, false)},
+                       {"s", animated(scale, o.interpolation, false)},
+                       {"o", static_value(100)}};
+    const json image_ks{{"a", static_value(json::array({0, 0, 0}))},
+                        {"p", static_value(json::array({0, 0, 0}))},
+                        {"r", animated(inner_rot, o.interpolation, false)},
+                        {"s", static_value(json::array({100, 100, 100}))},
+                        {"o", static_value(round_to(opacity * 100, 3))}};
+    json image{{"ty", 2}, {"ddd", 0}, {"ind", 0}, {"nm", name}, {"refId", id}, {"sr", 1}, {"ks", image_ks},
+               {"ao", 0}, {"ip", 0}, {"op", frames}, {"st", 0}, {"bm", 0}, {"_picture_parent", true}};
+    json null_layer{{"ty", 3}, {"ddd", 0}, {"ind", 0}, {"nm", name + " (placement)"}, {"sr", 1}, {"ks", null_ks},
+                    {"ao", 0}, {"ip", 0}, {"op", frames}, {"st", 0}, {"bm", 0}};
+    return {std::move(image), std::move(null_layer)};
   }
 
   // A precomposition asset holding `inner` (top first), and the layer that shows it faded.
@@ -379,7 +394,7 @@ struct LayerBuilder {
       if (chains[i].size() <= depth) {
         const svg::Path& p = a.frames[0].paths[i];
         if (p.fill.kind == svg::Paint::Kind::Image && p.fill.image.picture && p.fill.image.picture->width > 0) {
-          bottom_up.push_back(picture_layer(i, p.opacity * p.fill.opacity));
+          for (json& l : picture_layers(i, p.opacity * p.fill.opacity)) bottom_up.push_back(std::move(l));
           if (p.stroke.visible()) bottom_up.push_back(path_layer(i, p.opacity, true, false));
         } else if (p.opacity < 1 && p.fill.visible() && p.stroke.visible()) {
           // A shape layer's opacity fades the fill and the stroke one by one (the fill would show
@@ -406,6 +421,12 @@ struct LayerBuilder {
       bottom_up[k]["ind"] = ind++;
       out.push_back(std::move(bottom_up[k]));
     }
+    // A picture's image layer follows its null layer (listed just before it, top first).
+    for (size_t k = 1; k < out.size(); ++k)
+      if (out[k].contains("_picture_parent")) {
+        out[k].erase("_picture_parent");
+        out[k]["parent"] = out[k - 1]["ind"];
+      }
     return out;
   }
 };

@@ -66,6 +66,60 @@ svg::Scene shadow_scene(double sigma) {
   return s;
 }
 
+// The colour primitives: a saturate matrix, an arithmetic composite with a blurred alpha, a
+// soft-light blend over the source and a hue blend, in linearRGB and sRGB.
+svg::Scene colour_scene(bool linear) {
+  svg::Scene s = shadow_scene(1.2);
+  svg::Filter& f = s.filters[0];
+  using P = svg::FilterPrimitive;
+  P matrix;
+  matrix.type = P::Type::ColorMatrix;
+  matrix.inputs = {P::kSourceGraphic};
+  matrix.matrix = {0.5, 0.4, 0.1, 0, 0.05, 0.2, 0.7, 0.1, 0, 0, 0.1, 0.3, 0.6, 0, 0.1, 0, 0, 0, 0.9, 0};
+  P arith;
+  arith.type = P::Type::Composite;
+  arith.composite = P::Operator::Arithmetic;
+  arith.k1 = 0.4, arith.k2 = 0.5, arith.k3 = 0.3, arith.k4 = 0.02;
+  arith.inputs = {3, 0};  // the matrix result with the blurred alpha
+  P soft;
+  soft.type = P::Type::Blend;
+  soft.blend = P::BlendMode::SoftLight;
+  soft.inputs = {4, P::kSourceGraphic};
+  P hue;
+  hue.type = P::Type::Blend;
+  hue.blend = P::BlendMode::Hue;
+  hue.inputs = {5, 1};
+  f.primitives = {f.primitives[0], f.primitives[1], f.primitives[2], matrix, arith, soft, hue};
+  for (P& p : f.primitives) p.linear_rgb = linear;
+  return s;
+}
+
+double gradient_error(const svg::Scene& s, double* magnitude) {
+  const auto o = raster::fit_options(s, 40, 40);
+  const raster::FilteredLayout L = raster::make_filtered_layout(s, o);
+  const at::Tensor rest = raster::scene_points(s, o.view, at::kDouble).unsqueeze(0);
+  at::Generator gen = at::detail::createCPUGenerator(7);
+  const at::Tensor w = at::rand({1, 40, 40, 4}, gen, at::kDouble);
+  at::Tensor x = rest.clone().requires_grad_(true);
+  (raster::rasterize_filtered(L, x) * w).sum().backward();
+  const at::Tensor g = x.grad();
+  double worst = 0;
+  *magnitude = g.abs().sum().item<double>();
+  for (int64_t k : {0, 3, 6, 9}) {
+    for (int c = 0; c < 2; ++c) {
+      const double eps = 1e-4;
+      at::Tensor plus = rest.clone(), minus = rest.clone();
+      plus[0][k][c] += eps;
+      minus[0][k][c] -= eps;
+      const double fd =
+          ((raster::rasterize_filtered(L, plus) * w).sum() - (raster::rasterize_filtered(L, minus) * w).sum())
+              .item<double>() / (2 * eps);
+      worst = std::max(worst, std::abs(g[0][k][c].item<double>() - fd) / std::max(1.0, std::abs(fd)));
+    }
+  }
+  return worst;
+}
+
 }  // namespace
 
 TEST(gaussian_blur, keeps_the_mass_and_spreads_by_the_standard_deviation) {
@@ -116,6 +170,21 @@ TEST(rasterize_filtered, forward_matches_the_plain_renderer) {
     const at::Tensor diff = (raster::rasterize_filtered(L, pts)[0] - plain).abs();
     // The plain renderer's result goes through an 8-bit picture: within one level.
     EXPECT_LT(diff.max().item<float>(), 1.5f / 255) << sigma;
+  }
+}
+
+TEST(rasterize_filtered, colour_primitives_match_the_plain_renderer_and_finite_differences) {
+  for (bool linear : {true, false}) {
+    const svg::Scene s = colour_scene(linear);
+    const auto o = raster::fit_options(s, 40, 40);
+    const at::Tensor plain = raster::render_scene(s, o);
+    const at::Tensor pts = raster::scene_points(s, o.view, at::kFloat).unsqueeze(0);
+    const at::Tensor ours = raster::rasterize_filtered(raster::make_filtered_layout(s, o), pts)[0];
+    EXPECT_LT((ours - plain).abs().max().item<float>(), 2.0f / 255) << linear;
+    EXPECT_GT(plain.select(2, 3).sum().item<float>(), 50.f);  // something is drawn
+    double magnitude = 0;
+    EXPECT_LT(gradient_error(s, &magnitude), 2e-3) << linear;
+    EXPECT_GT(magnitude, 1.0);  // the points do move the image
   }
 }
 

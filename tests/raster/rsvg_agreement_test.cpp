@@ -170,9 +170,8 @@ TEST(render_scene, agrees_with_diffvg_peer_renders_of_twemoji) {
 }
 
 // Openclipart files that use clip paths, masks, patterns, markers, text, images or filters (found by
-// their element names), each feature's files compared with librsvg. Files with a warning (a feature
-// still unsupported, or an image whose file is absent) are counted apart; ≥ 90% of the others must
-// agree.
+// their element names), each feature's files compared with librsvg: ≥ 90% of them must agree, and
+// ≥ 90% of those without a warning (a feature still unsupported, or an image whose file is absent).
 namespace {
 void feature_agreement() {
   if (!test::have_rsvg_convert()) GTEST_SKIP() << "rsvg-convert (librsvg2-bin) is not installed";
@@ -213,6 +212,7 @@ void feature_agreement() {
       std::printf("  worst: %.3f  %s\n", worst[i].first, worst[i].second.c_str());
     ASSERT_GT(compared, 0u) << name;
     EXPECT_GE(static_cast<double>(supported_within) / std::max<size_t>(1, supported), 0.90) << name;
+    EXPECT_GE(static_cast<double>(within) / compared, 0.90) << name << ": all files using it";
   }
 }
 

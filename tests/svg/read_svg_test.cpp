@@ -170,14 +170,14 @@ TEST(read_svg_string, invisible_paths_are_kept) {
 }
 
 TEST(read_svg_string, one_warning_per_unsupported_kind_with_counts) {
-  const Scene s = read(doc("<text>a</text><text>b</text><image/><foreignObject/>"
+  const Scene s = read(doc("<text>a</text><text>b</text><image href='missing.png'/><foreignObject/>"
                            "<rect width='1' height='1' filter='url(#f)'/><rect width='1' height='1' clip-path='url(#c)'/>"
                            "<rect width='1' height='1' mask='url(#m)'/><pattern id='p'/><rect width='1' height='1' fill='url(#p)'/>"
                            "<path d='M0 0L1 1' marker-end='url(#m)'/><blink/><animate/>"));
   const std::vector<std::string> expected = {
-      "<image> elements not rendered (1 occurrence)",
+      "<image> whose file is missing not drawn (1 occurrence)",
       "<foreignObject> elements not rendered (1 occurrence)",
-      "filter effects (filter) not applied (1 occurrence)",
+      "filter references a missing or non-<filter> element (ignored) (1 occurrence)",
       "clip-path references a missing or non-<clipPath> element (ignored) (1 occurrence)",
       "mask references a missing or non-<mask> element (ignored) (1 occurrence)",
       "marker references a missing or non-<marker> element (ignored) (1 occurrence)",

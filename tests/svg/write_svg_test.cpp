@@ -206,3 +206,50 @@ TEST(write_svg, pictures_are_written_as_png_patterns_that_read_back_to_the_same_
   const Affine& r = found->fill.image.to_canvas;
   for (double v : {r.a - m.a, r.b - m.b, r.c - m.c, r.d - m.d, r.e - m.e, r.f - m.f}) EXPECT_NEAR(v, 0, 1e-9);
 }
+
+TEST(write_svg, filters_are_written_in_user_space_and_read_back_to_the_same_filter) {
+  const Scene s = read_svg_string(
+      "<svg xmlns='http://www.w3.org/2000/svg' width='200' height='100' viewBox='0 0 100 50'>"
+      "<filter id='f' x='-0.2' y='-0.3' width='1.5' height='1.6' color-interpolation-filters='sRGB'>"
+      "<feGaussianBlur in='SourceAlpha' stdDeviation='2 1'/><feOffset dx='3' dy='-2' result='o'/>"
+      "<feFlood flood-color='#336699' flood-opacity='0.25' x='5' width='20'/>"
+      "<feComposite in2='o' operator='in'/><feColorMatrix type='saturate' values='0.4'/>"
+      "<feBlend in2='SourceGraphic' mode='screen'/>"
+      "<feMerge><feMergeNode in='o'/><feMergeNode/></feMerge></filter>"
+      "<g id='art' opacity='0.7' filter='url(#f)'><rect x='10' y='10' width='30' height='20' fill='red'/></g></svg>",
+      "f.svg");
+  ASSERT_EQ(s.filters.size(), 1u);
+  const std::string text = write_svg(s);
+  EXPECT_NE(text.find("filter=\"url(#aniclipart-filter-"), std::string::npos) << text;
+  const Scene back = read_svg_string(text, "written.svg");
+  ASSERT_EQ(back.filters.size(), 1u);
+  const Filter &a = s.filters[0], &b = back.filters[0];
+  EXPECT_NEAR(a.grow_left, b.grow_left, 1e-9);
+  EXPECT_NEAR(a.grow_top, b.grow_top, 1e-9);
+  EXPECT_NEAR(a.grow_right, b.grow_right, 1e-9);
+  EXPECT_NEAR(a.grow_bottom, b.grow_bottom, 1e-9);
+  ASSERT_EQ(a.primitives.size(), b.primitives.size());
+  for (size_t k = 0; k < a.primitives.size(); ++k) {
+    const FilterPrimitive &p = a.primitives[k], &q = b.primitives[k];
+    EXPECT_EQ(p.type, q.type) << k;
+    EXPECT_EQ(p.inputs, q.inputs) << k;
+    EXPECT_EQ(p.linear_rgb, q.linear_rgb) << k;
+    EXPECT_EQ(p.has_subregion, q.has_subregion) << k;
+    EXPECT_NEAR(p.sub_x0, q.sub_x0, 1e-9) << k;
+    EXPECT_NEAR(p.sub_x1, q.sub_x1, 1e-9) << k;
+    EXPECT_NEAR(p.std_dev_x, q.std_dev_x, 1e-12) << k;
+    EXPECT_NEAR(p.std_dev_y, q.std_dev_y, 1e-12) << k;
+    EXPECT_NEAR(p.offset.x, q.offset.x, 1e-12) << k;
+    EXPECT_NEAR(p.offset.y, q.offset.y, 1e-12) << k;
+    EXPECT_FLOAT_EQ(p.flood.a, q.flood.a) << k;
+    EXPECT_EQ(p.composite, q.composite) << k;
+    EXPECT_EQ(p.blend, q.blend) << k;
+    ASSERT_EQ(p.matrix.size(), q.matrix.size()) << k;
+    for (size_t i = 0; i < p.matrix.size(); ++i) EXPECT_NEAR(p.matrix[i], q.matrix[i], 1e-12) << k;
+  }
+  // The group's opacity stays on the filtered group.
+  const int g = back.paths[0].opacity_group;
+  ASSERT_GE(g, 0);
+  EXPECT_FLOAT_EQ(back.opacity_groups[static_cast<size_t>(g)].opacity, 0.7f);
+  EXPECT_EQ(back.opacity_groups[static_cast<size_t>(g)].filter, 0);
+}

@@ -385,8 +385,9 @@ TEST(lottie_json, rlottie_render_matches_our_frames) {
   }
 }
 
-// A 4 × 3 picture of distinct colours under a rotation, skew and non-uniform scale that change
-// per frame: rlottie draws the image layer where our renderer draws the picture paint.
+// A 4 × 3 picture of distinct colours under a rotation, shear and non-uniform scale that change
+// per frame: rlottie draws the image layer (under its placement layer) where our renderer draws
+// the picture paint.
 TEST(lottie_json, pictures_are_image_layers_that_rlottie_draws_where_we_do) {
   auto pic = std::make_shared<svg::Picture>();
   pic->width = 4, pic->height = 3;
@@ -413,7 +414,10 @@ TEST(lottie_json, pictures_are_image_layers_that_rlottie_draws_where_we_do) {
   const json j = json::parse(text);
   ASSERT_EQ(j["assets"].size(), 1u);
   EXPECT_EQ(j["assets"][0]["p"].get<std::string>().rfind("data:image/png;base64,", 0), 0u);
-  EXPECT_EQ(j["layers"][0]["ty"], 2);
+  // Top first: the placement (null) layer, then the image layer parented to it.
+  EXPECT_EQ(j["layers"][0]["ty"], 3);
+  EXPECT_EQ(j["layers"][1]["ty"], 2);
+  EXPECT_EQ(j["layers"][1]["parent"], j["layers"][0]["ind"]);
   for (int f = 0; f < 3; ++f) {
     const test::RgbImage ours = test::render_ours(a.frames[static_cast<size_t>(f)]);
     const test::RgbImage theirs = test::render_rlottie(text, f, ours.width, ours.height);
