@@ -1,7 +1,9 @@
 // Rasterizer benchmarks: (1) parse + normalize + render at 256² per real clipart file, beside
 // rsvg-convert on the same files; (2) rasterize forward and forward+backward for 24 frames at 256²
 // on a character, the inputs of the peer figures in ../shared/peers/RESULTS.md (DiffVG CPU);
-// (3) the bitmap route's warp_texture, 24 frames at 256², forward and forward+backward.
+// (3) the bitmap route's warp_texture, 24 frames at 256², forward and forward+backward; (4) filters:
+// the openclipart files with filters rendered at 256² beside rsvg-convert, and the differentiable
+// filtered renderer (a drop shadow on the character) for 24 frames, forward and forward+backward.
 #include <ATen/ATen.h>
 #include <ATen/Parallel.h>
 #include <benchmark/benchmark.h>
@@ -15,8 +17,10 @@
 #include <thread>
 #include <vector>
 
+#include "aniclipart/core/atomic_file.h"
 #include "aniclipart/core/error.h"
 #include "aniclipart/raster/rasterize.h"
+#include "aniclipart/raster/rasterize_filtered.h"
 #include "aniclipart/raster/render.h"
 #include "aniclipart/raster/warp_texture.h"
 #include "aniclipart/svg/normalize.h"
@@ -40,6 +44,14 @@ std::vector<std::string> openclipart_sample(size_t n) {
   std::vector<std::string> out;
   for (size_t i = 0; i < n && !all.empty(); ++i) out.push_back(all[i * all.size() / n]);
   return out;
+}
+
+std::string core_read(const std::string& path) {
+  try {
+    return core::read_file(path);
+  } catch (const Error&) {
+    return {};
+  }
 }
 
 double median(std::vector<double> v) {
@@ -136,6 +148,96 @@ void BM_render_one_frame_256(benchmark::State& state) {
     benchmark::DoNotOptimize(raster::render_scene(c.scene, raster::fit_options(c.scene, 256, 256)));
 }
 BENCHMARK(BM_render_one_frame_256)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+
+// Files of openclipart that use <filter> (whatever the primitives): parse + render at 256² against
+// `rsvg-convert -w 256 -h 256 -a`, per-file medians.
+void BM_openclipart_filters_render_256(benchmark::State& state) {
+  std::vector<std::string> files;
+  const std::string root = test::openclipart_path("");
+  if (fs::exists(root))
+    for (const auto& e : fs::recursive_directory_iterator(root)) {
+      if (e.path().extension() != ".svg") continue;
+      const std::string text = core_read(e.path().string());
+      if (text.find("<filter") != std::string::npos) files.push_back(e.path().string());
+    }
+  std::sort(files.begin(), files.end());
+  if (files.empty()) {
+    state.SkipWithError("openclipart-svg is not installed");
+    return;
+  }
+  std::vector<double> ours, rsvg;
+  size_t filtered = 0;
+  for (auto _ : state) {
+    ours.clear();
+    filtered = 0;
+    for (const auto& f : files) {
+      const auto t0 = std::chrono::steady_clock::now();
+      try {
+        svg::Scene s = svg::read_svg_file(f);
+        filtered += !s.filters.empty();
+        benchmark::DoNotOptimize(raster::render_scene(s, raster::fit_options(s, 256, 256)));
+      } catch (const Error&) {
+        continue;
+      }
+      ours.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+    }
+  }
+  const std::string tmp = test::temp_dir() + "/aniclipart_bench_rsvg_filters.png";
+  for (const auto& f : files) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const std::string cmd = "rsvg-convert -w 256 -h 256 -a '" + f + "' -o " + tmp + " 2>/dev/null";
+    if (std::system(cmd.c_str()) != 0) continue;
+    rsvg.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+  }
+  state.counters["files"] = static_cast<double>(ours.size());
+  state.counters["with_filters_applied"] = static_cast<double>(filtered);
+  state.counters["ours_median_ms"] = 1e3 * median(ours);
+  state.counters["rsvg_convert_median_ms"] = 1e3 * median(rsvg);
+  state.counters["ratio_rsvg_over_ours"] = median(rsvg) / std::max(1e-12, median(ours));
+}
+BENCHMARK(BM_openclipart_filters_render_256)->Iterations(1)->Unit(benchmark::kMillisecond);
+
+// The character with an Inkscape-style drop shadow on the whole figure (SourceAlpha → blur σ 3 →
+// offset → merge under the source), 24 frames at 256²; Arg 1: forward + backward.
+void BM_rasterize_filtered_24(benchmark::State& state) {
+  Character c = load_character(character_file(0), 24);
+  svg::Filter f;
+  f.id = "shadow";
+  f.grow_left = f.grow_top = f.grow_right = f.grow_bottom = 12;
+  svg::FilterPrimitive blur, offset, merge;
+  blur.type = svg::FilterPrimitive::Type::GaussianBlur;
+  blur.inputs = {svg::FilterPrimitive::kSourceAlpha};
+  blur.std_dev_x = blur.std_dev_y = 3;
+  offset.type = svg::FilterPrimitive::Type::Offset;
+  offset.inputs = {0};
+  offset.offset = {4, 4};
+  merge.type = svg::FilterPrimitive::Type::Merge;
+  merge.inputs = {1, svg::FilterPrimitive::kSourceGraphic};
+  f.primitives = {blur, offset, merge};
+  svg::Scene s = c.scene;
+  s.filters = {f};
+  const int root = static_cast<int>(s.opacity_groups.size());
+  s.opacity_groups.push_back({"figure", 1, -1, svg::OpacityGroup::Role::Content, -1, 0});
+  for (auto& g : s.opacity_groups)
+    if (g.parent < 0 && &g != &s.opacity_groups.back()) g.parent = root;
+  for (auto& p : s.paths)
+    if (p.opacity_group < 0) p.opacity_group = root;
+  const raster::FilteredLayout L = raster::make_filtered_layout(s, raster::fit_options(s, 256, 256));
+  const bool backward = state.range(0) == 1;
+  at::Tensor pts = c.points.clone().set_requires_grad(backward);
+  for (auto _ : state) {
+    if (backward) {
+      at::Tensor img = raster::rasterize_filtered(L, pts);
+      auto g = torch::autograd::grad({img.sum()}, {pts});
+      benchmark::DoNotOptimize(g);
+    } else {
+      at::NoGradGuard no_grad;
+      benchmark::DoNotOptimize(raster::rasterize_filtered(L, pts));
+    }
+  }
+  state.counters["stages"] = static_cast<double>(L.stages.size());
+}
+BENCHMARK(BM_rasterize_filtered_24)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 
 // The bitmap route: the dancer rendered to a 512² texture (2× the canvas) warped through a 24 × 24
 // vertex grid mesh (576 vertices, 1,058 triangles, about a bitmap rig's size) jittered per frame.

@@ -21,6 +21,7 @@ prefiltering, eval_positions, filters other than the box of radius 0.5, per-poin
 """
 import math
 import time
+import warnings
 from enum import IntEnum
 
 import torch
@@ -488,6 +489,10 @@ def svg_to_scene(filename):
 
         def color(paint):
             if paint["kind"] == "none":
+                return None
+            if paint["kind"] == "picture":
+                # DiffVG has no image shapes (its svg_to_scene skips <image>): left out, as there.
+                warnings.warn(f"{filename}: <image> {paint.get('id', '')!r} is not a DiffVG shape; left out")
                 return None
             fade = paint["opacity"] * p["opacity"]
             if paint["kind"] == "gradient":

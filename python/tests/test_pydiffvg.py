@@ -132,6 +132,22 @@ def test_svg_to_scene_uses_user_units_and_closes_filled_paths(tmp_path):
     assert abs(float(shapes[0].stroke_width) - 2.0) < 1e-5  # the half-width, in user units
 
 
+def test_svg_to_scene_leaves_images_out_with_a_warning_as_diffvg(tmp_path):
+    pic = ("iVBORw0KGgoAAAANSUhEUgAAAAEAAAABCAYAAAAfFcSJAAAADUlEQVR42mP8z8BQDwAEhQGAhKmMIQAAAABJRU5ErkJggg==")
+    f = tmp_path / "img.svg"
+    f.write_text("<svg xmlns='http://www.w3.org/2000/svg' width='20' height='20'>"
+                 f"<image id='photo' width='10' height='10' href='data:image/png;base64,{pic}'/>"
+                 "<rect x='12' y='12' width='5' height='5' fill='red'/></svg>")
+    with pytest.warns(UserWarning, match="photo"):
+        w, h, shapes, groups = pydiffvg.svg_to_scene(str(f))
+    # The picture's rectangle has no colour (not a black box); the rectangle after it is kept.
+    assert groups[0].fill_color is None and groups[0].stroke_color is None
+    assert groups[-1].fill_color is not None
+    # Our own renderer draws the picture.
+    img = ac.render(ac.read_svg(str(f)), 20, 20)
+    assert img[5, 5, 3].item() > 0.4  # the 1 × 1 picture is half transparent
+
+
 def test_unsupported_features_raise_clearly():
     with pytest.raises(NotImplementedError, match="sdf"):
         pydiffvg.RenderFunction.serialize_scene(8, 8, [], [], output_type=pydiffvg.OutputType.sdf)

@@ -11,12 +11,6 @@
 namespace aniclipart::raster {
 namespace {
 
-bool in_group(const svg::Scene& s, int group, int target) {
-  for (int g = group, guard = 0; g >= 0 && guard < 100000; g = s.opacity_groups[static_cast<size_t>(g)].parent, ++guard)
-    if (g == target) return true;
-  return false;
-}
-
 // The top-level filtered group path i belongs to, or -1.
 int top_filter_group(const svg::Scene& s, size_t i) {
   int g = s.paths[i].opacity_group, last = -1;
