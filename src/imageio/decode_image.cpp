@@ -201,9 +201,7 @@ const char* image_format_name(ImageFormat f) {
 ImageRgba8 decode_raster_image(const std::string& bytes, const std::string& name, double max_pixels) {
   switch (sniff_image_format(bytes)) {
     case ImageFormat::Png: {
-      ImageRgba8 img = decode_png(bytes, name);
-      check_size(img.width, img.height, max_pixels, name);
-      return img;
+      return decode_png(bytes, name, max_pixels);
     }
     case ImageFormat::Jpeg: return decode_jpeg(bytes, name, max_pixels);
     case ImageFormat::Gif: return decode_gif(bytes, name, max_pixels);

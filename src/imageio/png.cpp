@@ -18,6 +18,12 @@ void write_to_string(png_structp png, png_bytep data, png_size_t n) {
 }
 void flush_nothing(png_structp) {}
 
+void png_error_to_message(png_structp png, png_const_charp text) {
+  if (auto* m = static_cast<std::string*>(png_get_error_ptr(png))) *m = text ? text : "";
+  png_longjmp(png, 1);
+}
+void png_ignore_warning(png_structp, png_const_charp) {}
+
 struct ReadCursor {
   const std::string* bytes;
   size_t pos;
@@ -93,10 +99,12 @@ bool is_png_file(const std::string& path) {
   return in.read(sig, 8) && png_sig_cmp(reinterpret_cast<png_const_bytep>(sig), 0, 8) == 0;
 }
 
-ImageRgba8 decode_png(const std::string& bytes, const std::string& path) {
+ImageRgba8 decode_png(const std::string& bytes, const std::string& path, double max_pixels) {
   if (bytes.size() < 8 || png_sig_cmp(reinterpret_cast<png_const_bytep>(bytes.data()), 0, 8) != 0)
     throw input_error(path, "not a PNG file");
-  png_structp png = png_create_read_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
+  // libpng's messages go into the error (not to stderr); its warnings are dropped.
+  std::string message;
+  png_structp png = png_create_read_struct(PNG_LIBPNG_VER_STRING, &message, png_error_to_message, png_ignore_warning);
   png_infop info = png ? png_create_info_struct(png) : nullptr;
   if (!png || !info) {
     png_destroy_read_struct(&png, &info, nullptr);
@@ -105,13 +113,19 @@ ImageRgba8 decode_png(const std::string& bytes, const std::string& path) {
   ImageRgba8 img;
   std::vector<png_bytep> rows;
   ReadCursor cursor{&bytes, 0};
+  volatile bool too_big = false;  // set before png_error: read after the longjmp
   if (setjmp(png_jmpbuf(png))) {
     png_destroy_read_struct(&png, &info, nullptr);
-    throw input_error(path, "corrupt PNG file");
+    if (too_big) throw input_error(path, str_cat("the image is above the limit of ", max_pixels, " pixels"));
+    throw input_error(path, message.empty() ? std::string("corrupt PNG file") : "corrupt PNG file: " + message);
   }
   png_set_read_fn(png, &cursor, read_from_string);
   png_set_user_limits(png, 1 << 15, 1 << 15);
   png_read_info(png, info);
+  if (static_cast<double>(png_get_image_width(png, info)) * png_get_image_height(png, info) > max_pixels) {
+    too_big = true;
+    png_error(png, "too big");
+  }
   png_set_expand(png);
   png_set_strip_16(png);
   png_set_gray_to_rgb(png);

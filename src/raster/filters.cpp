@@ -30,77 +30,88 @@ void convert_space(RgbaImage& img, bool to_linear) {
   });
 }
 
-// One 1-D pass over `n` samples spaced `stride` floats apart (4 channels each): a box of `size`
-// samples whose window for output i is [i - lo, i - lo + size - 1]; outside is transparent.
-void box_pass(const float* in, float* out, int n, int64_t stride, int size, int lo) {
+// The passes of one axis of the blur: boxes (size, lo) in order — output i of a box averages
+// inputs [i − lo, i − lo + size − 1] — or one normalised kernel (odd length, centred).
+struct BlurPlan {
+  std::vector<std::pair<int, int>> boxes;
+  std::vector<double> kernel;
+  bool empty() const { return boxes.empty() && kernel.empty(); }
+};
+
+BlurPlan blur_plan(double sigma, bool adjoint) {
+  BlurPlan plan;
+  if (!(sigma > 0)) return plan;
+  if (sigma >= 2.0) {
+    const int d = static_cast<int>(std::floor(sigma * 3 * std::sqrt(2 * M_PI) / 4 + 0.5));
+    if (d % 2 == 1) plan.boxes = {{d, (d - 1) / 2}, {d, (d - 1) / 2}, {d, (d - 1) / 2}};
+    // Even d: two boxes of d, centred on the left and the right pixel boundary, then d + 1.
+    else plan.boxes = {{d, d / 2}, {d, d / 2 - 1}, {d + 1, d / 2}};
+    if (adjoint) {  // the transposed operator: the passes reversed, each window mirrored
+      std::reverse(plan.boxes.begin(), plan.boxes.end());
+      for (auto& [size, lo] : plan.boxes) lo = size - 1 - lo;
+    }
+  } else {
+    const int r = static_cast<int>(std::ceil(3 * sigma));
+    double total = 0;
+    for (int k = -r; k <= r; ++k) total += plan.kernel.emplace_back(std::exp(-(k * k) / (2 * sigma * sigma)));
+    for (double& v : plan.kernel) v /= total;  // symmetric: its own transpose
+  }
+  return plan;
+}
+
+// One box pass over a contiguous line of `n` samples of `ch` channels; outside is transparent.
+template <typename T>
+void box_pass(const T* in, T* out, int n, int ch, int size, int lo) {
   double sum[4] = {0, 0, 0, 0};
-  // Window for output 0: [-lo, size - 1 - lo].
   for (int k = -lo; k <= size - 1 - lo; ++k)
     if (k >= 0 && k < n)
-      for (int c = 0; c < 4; ++c) sum[c] += in[k * stride + c];
+      for (int c = 0; c < ch; ++c) sum[c] += in[k * ch + c];
   for (int i = 0; i < n; ++i) {
-    for (int c = 0; c < 4; ++c) out[i * stride + c] = static_cast<float>(sum[c] / size);
+    for (int c = 0; c < ch; ++c) out[i * ch + c] = static_cast<T>(sum[c] / size);
     const int leave = i - lo, enter = i - lo + size;
     if (leave >= 0 && leave < n)
-      for (int c = 0; c < 4; ++c) sum[c] -= in[leave * stride + c];
+      for (int c = 0; c < ch; ++c) sum[c] -= in[leave * ch + c];
     if (enter >= 0 && enter < n)
-      for (int c = 0; c < 4; ++c) sum[c] += in[enter * stride + c];
+      for (int c = 0; c < ch; ++c) sum[c] += in[enter * ch + c];
   }
 }
 
-void kernel_pass(const float* in, float* out, int n, int64_t stride, const std::vector<double>& w) {
+template <typename T>
+void kernel_pass(const T* in, T* out, int n, int ch, const std::vector<double>& w) {
   const int r = static_cast<int>(w.size() / 2);
   for (int i = 0; i < n; ++i) {
     double acc[4] = {0, 0, 0, 0};
     for (int k = -r; k <= r; ++k) {
       const int j = i + k;
       if (j < 0 || j >= n) continue;
-      for (int c = 0; c < 4; ++c) acc[c] += w[static_cast<size_t>(k + r)] * in[j * stride + c];
+      for (int c = 0; c < ch; ++c) acc[c] += w[static_cast<size_t>(k + r)] * in[j * ch + c];
     }
-    for (int c = 0; c < 4; ++c) out[i * stride + c] = static_cast<float>(acc[c]);
+    for (int c = 0; c < ch; ++c) out[i * ch + c] = static_cast<T>(acc[c]);
   }
 }
 
-// Blurs every line of the image along one axis (horizontal: rows) with standard deviation σ.
-void blur_axis(RgbaImage& img, double sigma, bool horizontal) {
-  if (!(sigma > 0)) return;
-  const int n = horizontal ? img.width : img.height, lines = horizontal ? img.height : img.width;
-  const int64_t stride = horizontal ? 4 : 4 * static_cast<int64_t>(img.width);
-  const int64_t line_step = horizontal ? 4 * static_cast<int64_t>(img.width) : 4;
-  float* base = img.pixels.data();
-  std::vector<double> kernel;
-  int d = 0;
-  if (sigma >= 2.0) {
-    d = static_cast<int>(std::floor(sigma * 3 * std::sqrt(2 * M_PI) / 4 + 0.5));
-  } else {
-    const int r = static_cast<int>(std::ceil(3 * sigma));
-    double total = 0;
-    for (int k = -r; k <= r; ++k) total += kernel.emplace_back(std::exp(-(k * k) / (2 * sigma * sigma)));
-    for (double& v : kernel) v /= total;
-  }
+// Runs `plan` on `lines` lines of n samples of `ch` channels: sample i of line l at
+// base + l·line_step + i·stride (channels contiguous).
+template <typename T>
+void blur_lines(T* base, int64_t lines, int n, int ch, int64_t stride, int64_t line_step, const BlurPlan& plan) {
+  if (plan.empty() || n <= 0) return;
   parallel_for(0, lines, 8, [&](int64_t b, int64_t e) {
-    std::vector<float> a(static_cast<size_t>(n) * 4), t(static_cast<size_t>(n) * 4);
+    std::vector<T> a(static_cast<size_t>(n) * ch), t(static_cast<size_t>(n) * ch);
     for (int64_t l = b; l < e; ++l) {
-      float* line = base + l * line_step;
+      T* line = base + l * line_step;
       for (int i = 0; i < n; ++i)
-        for (int c = 0; c < 4; ++c) a[static_cast<size_t>(i) * 4 + c] = line[i * stride + c];
-      if (d > 0) {
-        if (d % 2 == 1) {
-          const int r = (d - 1) / 2;
-          box_pass(a.data(), t.data(), n, 4, d, r);
-          box_pass(t.data(), a.data(), n, 4, d, r);
-          box_pass(a.data(), t.data(), n, 4, d, r);
-        } else {
-          // Even d: two boxes of d, centred on the left and the right pixel boundary, then d + 1.
-          box_pass(a.data(), t.data(), n, 4, d, d / 2);
-          box_pass(t.data(), a.data(), n, 4, d, d / 2 - 1);
-          box_pass(a.data(), t.data(), n, 4, d + 1, d / 2);
+        for (int c = 0; c < ch; ++c) a[static_cast<size_t>(i) * ch + c] = line[i * stride + c];
+      if (!plan.boxes.empty()) {
+        for (const auto& [size, lo] : plan.boxes) {
+          box_pass(a.data(), t.data(), n, ch, size, lo);
+          std::swap(a, t);
         }
       } else {
-        kernel_pass(a.data(), t.data(), n, 4, kernel);
+        kernel_pass(a.data(), t.data(), n, ch, plan.kernel);
+        std::swap(a, t);
       }
       for (int i = 0; i < n; ++i)
-        for (int c = 0; c < 4; ++c) line[i * stride + c] = t[static_cast<size_t>(i) * 4 + c];
+        for (int c = 0; c < ch; ++c) line[i * stride + c] = a[static_cast<size_t>(i) * ch + c];
     }
   });
 }
@@ -325,9 +336,27 @@ void flatten_group(svg::Scene& s, int g, const RenderOptions& o) {
 }  // namespace
 
 void gaussian_blur(RgbaImage& image, double sx, double sy) {
-  blur_axis(image, sx, true);
-  blur_axis(image, sy, false);
+  const int w = image.width, h = image.height;
+  blur_lines(image.pixels.data(), h, w, 4, 4, 4 * static_cast<int64_t>(w), blur_plan(sx, false));
+  blur_lines(image.pixels.data(), w, h, 4, 4 * static_cast<int64_t>(w), 4, blur_plan(sy, false));
 }
+
+template <typename T>
+void blur_planes(T* data, int64_t planes, int w, int h, double sx, double sy, bool adjoint) {
+  const int64_t plane = static_cast<int64_t>(w) * h;
+  // Rows of every plane are lines one after another; columns of plane k start at k·plane + x.
+  const BlurPlan px = blur_plan(sx, adjoint), py = blur_plan(sy, adjoint);
+  auto vertical = [&] {
+    if (py.empty()) return;
+    for (int64_t k = 0; k < planes; ++k) blur_lines(data + k * plane, w, h, 1, w, 1, py);
+  };
+  if (adjoint) vertical();
+  blur_lines(data, planes * h, w, 1, 1, w, px);
+  if (!adjoint) vertical();
+}
+
+template void blur_planes<float>(float*, int64_t, int, int, double, double, bool);
+template void blur_planes<double>(double*, int64_t, int, int, double, double, bool);
 
 RgbaImage run_filter(const svg::Filter& filter, const RgbaImage& source, int x0, int y0, const svg::Affine& view,
                      svg::Vec2 origin) {

@@ -1,11 +1,13 @@
 #include "aniclipart/raster/rasterize_filtered.h"
 
 #include <ATen/ATen.h>
+#include <torch/csrc/autograd/custom_function.h>
 
 #include <algorithm>
 #include <cmath>
 
 #include "aniclipart/core/error.h"
+#include "aniclipart/raster/filters.h"
 #include "aniclipart/raster/rasterize.h"
 
 namespace aniclipart::raster {
@@ -47,32 +49,29 @@ at::Tensor to_space(const at::Tensor& x, bool to_linear) {
   return at::cat({conv * a, a}, 1);
 }
 
-// One box pass of `size` along the last (horizontal) or the one before (vertical) axis; output i
-// averages inputs [i - lo, i - lo + size - 1], transparent outside.
-at::Tensor box(const at::Tensor& x, int size, int lo, bool horizontal) {
-  const at::Tensor k = at::full({4, 1, horizontal ? 1 : size, horizontal ? size : 1}, 1.0 / size, x.options());
-  const int hi = size - 1 - lo;
-  const at::Tensor padded = horizontal ? at::constant_pad_nd(x, {lo, hi, 0, 0}) : at::constant_pad_nd(x, {0, 0, lo, hi});
-  return at::conv2d(padded, k, c10::optional<at::Tensor>(), at::IntArrayRef{1, 1}, at::IntArrayRef{0, 0}, at::IntArrayRef{1, 1}, 4);
-}
-
-at::Tensor blur_axis(const at::Tensor& x, double sigma, bool horizontal) {
-  if (!(sigma > 0)) return x;
-  if (sigma >= 2.0) {
-    const int d = static_cast<int>(std::floor(sigma * 3 * std::sqrt(2 * M_PI) / 4 + 0.5));
-    if (d % 2 == 1) return box(box(box(x, d, (d - 1) / 2, horizontal), d, (d - 1) / 2, horizontal), d, (d - 1) / 2, horizontal);
-    return box(box(box(x, d, d / 2, horizontal), d, d / 2 - 1, horizontal), d + 1, d / 2, horizontal);
+// The blur as an autograd Function over the CPU passes of the plain renderer (raster/filters.h):
+// forward blurs the [F, 4, H, W] image, backward applies the transposed passes to the gradient
+// (the blur is linear, so that is its exact derivative). CUDA tensors are blurred on the host.
+struct BlurFunction : torch::autograd::Function<BlurFunction> {
+  static at::Tensor apply_passes(const at::Tensor& x, double sx, double sy, bool adjoint) {
+    at::Tensor y = x.to(at::kCPU).contiguous().clone();
+    const int h = static_cast<int>(y.size(2)), w = static_cast<int>(y.size(3));
+    const int64_t planes = y.size(0) * y.size(1);
+    if (y.scalar_type() == at::kDouble) blur_planes(y.data_ptr<double>(), planes, w, h, sx, sy, adjoint);
+    else blur_planes(y.data_ptr<float>(), planes, w, h, sx, sy, adjoint);
+    return y.to(x.device());
   }
-  const int r = static_cast<int>(std::ceil(3 * sigma));
-  std::vector<double> w;
-  double total = 0;
-  for (int k = -r; k <= r; ++k) total += w.emplace_back(std::exp(-(k * k) / (2 * sigma * sigma)));
-  for (double& v : w) v /= total;
-  at::Tensor k1 = at::from_blob(w.data(), {static_cast<int64_t>(w.size())}, at::kDouble).to(x.options());
-  const at::Tensor k = k1.reshape({1, 1, horizontal ? 1 : -1, horizontal ? -1 : 1}).expand({4, 1, -1, -1}).contiguous();
-  const at::Tensor padded = horizontal ? at::constant_pad_nd(x, {r, r, 0, 0}) : at::constant_pad_nd(x, {0, 0, r, r});
-  return at::conv2d(padded, k, c10::optional<at::Tensor>(), at::IntArrayRef{1, 1}, at::IntArrayRef{0, 0}, at::IntArrayRef{1, 1}, 4);
-}
+  static at::Tensor forward(torch::autograd::AutogradContext* ctx, const at::Tensor& x, double sx, double sy) {
+    ctx->saved_data["sx"] = sx;
+    ctx->saved_data["sy"] = sy;
+    return apply_passes(x, sx, sy, false);
+  }
+  static torch::autograd::variable_list backward(torch::autograd::AutogradContext* ctx,
+                                                 torch::autograd::variable_list grad) {
+    const double sx = ctx->saved_data["sx"].toDouble(), sy = ctx->saved_data["sy"].toDouble();
+    return {apply_passes(grad[0], sx, sy, true), at::Tensor(), at::Tensor()};
+  }
+};
 
 at::Tensor shift(const at::Tensor& x, int dx, int dy) {
   const int64_t h = x.size(2), w = x.size(3);
@@ -176,17 +175,21 @@ at::Tensor color_matrix(const std::vector<double>& m, const at::Tensor& x) {
   return at::cat({rows[0] * a, rows[1] * a, rows[2] * a, a}, 1);
 }
 
-// Ones inside the box [x0, x1) × [y0, y1) of pixel centres (output pixels), [1, 1, H, W].
-at::Tensor box_mask(int64_t h, int64_t w, double x0, double y0, double x1, double y1, const at::TensorOptions& o) {
-  const at::Tensor xs = at::arange(w, o.dtype(at::kDouble)) + 0.5, ys = at::arange(h, o.dtype(at::kDouble)) + 0.5;
-  const at::Tensor mx = ((xs >= x0) & (xs < x1)).to(o.dtype()), my = ((ys >= y0) & (ys < y1)).to(o.dtype());
-  return (my.reshape({h, 1}) * mx.reshape({1, w})).reshape({1, 1, h, w}).to(o.device());
+// Ones inside each frame's box [x0, x1) × [y0, y1) of pixel centres (output pixels): boxes is
+// F × 4 doubles; returns [F, 1, H, W].
+at::Tensor box_masks(int64_t h, int64_t w, const std::vector<double>& boxes, const at::TensorOptions& o) {
+  const int64_t f = static_cast<int64_t>(boxes.size() / 4);
+  at::Tensor b = at::from_blob(const_cast<double*>(boxes.data()), {f, 4}, at::kDouble).clone();
+  const at::Tensor xs = (at::arange(w, at::kDouble) + 0.5).reshape({1, w}), ys = (at::arange(h, at::kDouble) + 0.5).reshape({1, h});
+  const at::Tensor mx = (xs >= b.select(1, 0).unsqueeze(1)) & (xs < b.select(1, 2).unsqueeze(1));  // F, W
+  const at::Tensor my = (ys >= b.select(1, 1).unsqueeze(1)) & (ys < b.select(1, 3).unsqueeze(1));  // F, H
+  return (my.unsqueeze(2) & mx.unsqueeze(1)).unsqueeze(1).to(o.dtype()).to(o.device());
 }
 
-// Runs the filter on one frame's stage image src [1, 4, H, W] (premultiplied sRGB); region and
-// subregions in output pixels.
-at::Tensor run(const svg::Filter& f, const at::Tensor& src, const svg::Affine& view, double rx0, double ry0,
-               double rx1, double ry1) {
+// Runs the filter on the stage images src [F, 4, H, W] (premultiplied sRGB) of all frames at
+// once; regions: F × 4 canvas-pixel boxes (x0, y0, x1, y1), one per frame (subregions are
+// relative to each frame's region).
+at::Tensor run(const svg::Filter& f, const at::Tensor& src, const svg::Affine& view, const std::vector<double>& regions) {
   const double sx = std::hypot(view.a, view.b), sy = std::hypot(view.c, view.d);
   const int64_t h = src.size(2), w = src.size(3);
   struct R {
@@ -197,7 +200,7 @@ at::Tensor run(const svg::Filter& f, const at::Tensor& src, const svg::Affine& v
   const at::Tensor alpha_only = at::cat({at::zeros_like(src.narrow(1, 0, 3)), src.narrow(1, 3, 1)}, 1);
   auto input = [&](int k, bool linear) {
     R r{src, false};
-    if (k == svg::FilterPrimitive::kSourceAlpha) r = {alpha_only, false};
+    if (k == svg::FilterPrimitive::kSourceAlpha) r = {alpha_only, linear};  // no colour: either space
     else if (k >= 0 && k < static_cast<int>(results.size())) r = results[static_cast<size_t>(k)];
     if (r.linear != linear) r.img = to_space(r.img, linear);
     return r.img;
@@ -209,7 +212,7 @@ at::Tensor run(const svg::Filter& f, const at::Tensor& src, const svg::Affine& v
         double bx = p.std_dev_x * sx, by = p.std_dev_y * sy;
         if (bx < 0.05) bx = 0;
         if (by < 0.05) by = 0;
-        img = blur_axis(blur_axis(input(p.inputs.empty() ? -1 : p.inputs[0], p.linear_rgb), bx, true), by, false);
+        img = BlurFunction::apply(input(p.inputs.empty() ? -1 : p.inputs[0], p.linear_rgb), bx, by);
         break;
       }
       case svg::FilterPrimitive::Type::Offset: {
@@ -223,7 +226,7 @@ at::Tensor run(const svg::Filter& f, const at::Tensor& src, const svg::Affine& v
         if (p.linear_rgb)
           for (double& v : c) v = v <= 0.04045 ? v / 12.92 : std::pow((v + 0.055) / 1.055, 2.4);
         const double a = p.flood.a;
-        img = at::tensor({c[0] * a, c[1] * a, c[2] * a, a}, src.options()).reshape({1, 4, 1, 1}).expand({1, 4, h, w});
+        img = at::tensor({c[0] * a, c[1] * a, c[2] * a, a}, src.options()).reshape({1, 4, 1, 1}).expand({src.size(0), 4, h, w});
         break;
       }
       case svg::FilterPrimitive::Type::Composite:
@@ -246,25 +249,34 @@ at::Tensor run(const svg::Filter& f, const at::Tensor& src, const svg::Affine& v
       }
     }
     if (p.has_subregion) {
-      double qx0 = 1e300, qy0 = 1e300, qx1 = -1e300, qy1 = -1e300;
-      for (const svg::Vec2 c : {svg::Vec2{p.sub_x0, p.sub_y0}, svg::Vec2{p.sub_x1, p.sub_y0},
-                                svg::Vec2{p.sub_x0, p.sub_y1}, svg::Vec2{p.sub_x1, p.sub_y1}}) {
-        const svg::Vec2 q = view.apply(svg::Vec2{rx0, ry0} + c);
-        qx0 = std::min(qx0, q.x), qy0 = std::min(qy0, q.y), qx1 = std::max(qx1, q.x), qy1 = std::max(qy1, q.y);
+      std::vector<double> boxes;
+      for (size_t k = 0; k + 3 < regions.size(); k += 4) {
+        double qx0 = 1e300, qy0 = 1e300, qx1 = -1e300, qy1 = -1e300;
+        for (const svg::Vec2 c : {svg::Vec2{p.sub_x0, p.sub_y0}, svg::Vec2{p.sub_x1, p.sub_y0},
+                                  svg::Vec2{p.sub_x0, p.sub_y1}, svg::Vec2{p.sub_x1, p.sub_y1}}) {
+          const svg::Vec2 q = view.apply(svg::Vec2{regions[k], regions[k + 1]} + c);
+          qx0 = std::min(qx0, q.x), qy0 = std::min(qy0, q.y), qx1 = std::max(qx1, q.x), qy1 = std::max(qy1, q.y);
+        }
+        boxes.insert(boxes.end(), {qx0, qy0, qx1, qy1});
       }
-      img = img * box_mask(h, w, qx0, qy0, qx1, qy1, src.options());
+      img = img * box_masks(h, w, boxes, src.options());
     }
     results.push_back({img, p.linear_rgb});
   }
   R last = results.back();
   at::Tensor out = last.linear ? to_space(last.img, false) : last.img;
-  // The filter region (output pixels, whole pixels as the plain renderer).
-  double bx0 = 1e300, by0 = 1e300, bx1 = -1e300, by1 = -1e300;
-  for (const svg::Vec2 c : {svg::Vec2{rx0, ry0}, svg::Vec2{rx1, ry0}, svg::Vec2{rx0, ry1}, svg::Vec2{rx1, ry1}}) {
-    const svg::Vec2 q = view.apply(c);
-    bx0 = std::min(bx0, q.x), by0 = std::min(by0, q.y), bx1 = std::max(bx1, q.x), by1 = std::max(by1, q.y);
+  // The filter regions (output pixels, whole pixels as the plain renderer).
+  std::vector<double> boxes;
+  for (size_t k = 0; k + 3 < regions.size(); k += 4) {
+    const double rx0 = regions[k], ry0 = regions[k + 1], rx1 = regions[k + 2], ry1 = regions[k + 3];
+    double bx0 = 1e300, by0 = 1e300, bx1 = -1e300, by1 = -1e300;
+    for (const svg::Vec2 c : {svg::Vec2{rx0, ry0}, svg::Vec2{rx1, ry0}, svg::Vec2{rx0, ry1}, svg::Vec2{rx1, ry1}}) {
+      const svg::Vec2 q = view.apply(c);
+      bx0 = std::min(bx0, q.x), by0 = std::min(by0, q.y), bx1 = std::max(bx1, q.x), by1 = std::max(by1, q.y);
+    }
+    boxes.insert(boxes.end(), {std::floor(bx0), std::floor(by0), std::ceil(bx1), std::ceil(by1)});
   }
-  return out * box_mask(h, w, std::floor(bx0), std::floor(by0), std::ceil(bx1), std::ceil(by1), src.options());
+  return out * box_masks(h, w, boxes, src.options());
 }
 
 }  // namespace
@@ -318,22 +330,20 @@ at::Tensor rasterize_filtered(const FilteredLayout& L, const at::Tensor& points)
     const at::Tensor pts = points.narrow(1, st.point_first, st.point_count).contiguous();
     at::Tensor img = rasterize(st.layout, pts, st.colors.to(points.options()));  // F, H, W, 4
     if (st.filtered && st.point_count > 0) {
+      // Each frame's region: the control-point box (back in canvas pixels) grown by the margins.
       const at::Tensor canvas = pts.detach().to(at::kCPU, at::kDouble).contiguous();
-      std::vector<at::Tensor> frames;
+      std::vector<double> regions;
       for (int64_t f = 0; f < img.size(0); ++f) {
-        // The region: the control-point box (back in canvas pixels) grown by the margins.
-        const at::Tensor q = canvas[f];
-        const double* v = q.data_ptr<double>();
+        const double* v = canvas.data_ptr<double>() + f * st.point_count * 2;
         double x0 = 1e300, y0 = 1e300, x1 = -1e300, y1 = -1e300;
         for (int64_t k = 0; k < st.point_count; ++k) {
           const svg::Vec2 c = back.apply({v[2 * k], v[2 * k + 1]});
           x0 = std::min(x0, c.x), y0 = std::min(y0, c.y), x1 = std::max(x1, c.x), y1 = std::max(y1, c.y);
         }
-        x0 -= st.filter.grow_left, y0 -= st.filter.grow_top, x1 += st.filter.grow_right, y1 += st.filter.grow_bottom;
-        const at::Tensor src = img[f].permute({2, 0, 1}).unsqueeze(0);
-        frames.push_back(run(st.filter, src, L.view, x0, y0, x1, y1).squeeze(0).permute({1, 2, 0}) * st.opacity);
+        regions.insert(regions.end(), {x0 - st.filter.grow_left, y0 - st.filter.grow_top, x1 + st.filter.grow_right,
+                                       y1 + st.filter.grow_bottom});
       }
-      img = at::stack(frames, 0);
+      img = run(st.filter, img.permute({0, 3, 1, 2}).contiguous(), L.view, regions).permute({0, 2, 3, 1}) * st.opacity;
     }
     out = out.defined() ? img + (1 - img.narrow(3, 3, 1)) * out : img;
   }

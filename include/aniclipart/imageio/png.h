@@ -27,8 +27,10 @@ void write_png(const std::string& path, const ImageRgba8& image);
 /// Error(BadInput) naming the file when it is missing or not a valid PNG.
 ImageRgba8 read_png(const std::string& path);
 
-/// The same from PNG bytes in memory; errors name `name` (a file, or e.g. "rig.json (source)").
-ImageRgba8 decode_png(const std::string& bytes, const std::string& name);
+/// The same from PNG bytes in memory; errors name `name` (a file, or e.g. "rig.json (source)"),
+/// with libpng's message. Images above `max_pixels` pixels are refused before any pixel is
+/// allocated (libpng's own limit: 32768 per side).
+ImageRgba8 decode_png(const std::string& bytes, const std::string& name, double max_pixels = 1e9);
 
 /// True when `path` can be read and starts with the PNG signature (the 8 magic bytes).
 bool is_png_file(const std::string& path);

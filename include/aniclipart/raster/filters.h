@@ -3,6 +3,7 @@
 // its filtered rendering. docs/rendering.md "Filters".
 #pragma once
 
+#include <cstdint>
 #include <vector>
 
 #include "aniclipart/raster/render_options.h"
@@ -16,6 +17,12 @@ namespace aniclipart::raster {
 /// as librsvg and browsers); below: the sampled Gaussian kernel, radius ⌈3σ⌉. Pixels outside the
 /// image are transparent.
 void gaussian_blur(RgbaImage& image, double std_dev_x, double std_dev_y);
+
+/// The same blur on `planes` single-channel w × h planes stored one after another (a [F, 4, H, W]
+/// tensor's data), in place; with `adjoint` its transpose (the passes reversed and their windows
+/// mirrored), which maps an image gradient to its input's gradient. float or double.
+template <typename T>
+void blur_planes(T* data, int64_t planes, int w, int h, double std_dev_x, double std_dev_y, bool adjoint);
 
 /// Runs `filter`'s primitives on `source` (premultiplied sRGB, the filter region's pixels; pixel
 /// (0, 0) at output pixel (x0, y0)). `to_output` maps canvas pixels to output pixels (its scale
