@@ -87,13 +87,9 @@ std::vector<double> color_matrix(const std::string& type, const std::string& val
 
 }  // namespace
 
-void SceneBuilder::with_filter(const pugi::xml_node& el, Frame& f, double opacity,
-                               const std::function<void()>& content) {
-  const pugi::xml_node filter = filter_reference(f.style.filter);
-  if (!filter) {
-    content();
-    return;
-  }
+pugi::xml_node SceneBuilder::usable_filter(const std::string& value) {
+  const pugi::xml_node filter = filter_reference(value);
+  if (!filter) return {};
   // Every primitive must be one we run; otherwise the element is drawn unfiltered.
   for (pugi::xml_node c = filter.first_child(); c; c = c.next_sibling()) {
     if (c.type() != pugi::node_element) continue;
@@ -101,10 +97,14 @@ void SceneBuilder::with_filter(const pugi::xml_node& el, Frame& f, double opacit
     if (n.empty() || n == "desc" || n == "title" || n == "metadata") continue;
     if (!is_supported_primitive(n)) {
       warnings_.add("filter primitive <" + n + "> not supported: the element is drawn without its filter");
-      content();
-      return;
+      return {};
     }
   }
+  return filter;
+}
+
+void SceneBuilder::with_filter(const pugi::xml_node& el, const pugi::xml_node& filter, Frame& f, double opacity,
+                               const std::function<void()>& content) {
   const size_t first_path = scene_.paths.size();
   opacity_stack_.push_back({el.attribute("id").value(), static_cast<float>(opacity), -1,
                             OpacityGroup::Role::Content, static_cast<int>(groups_.size())});

@@ -335,13 +335,14 @@ void SceneBuilder::render_element(const pugi::xml_node& el, const Frame& parent,
 // Runs `content` inside the element's filter group when it has a filter: the element's opacity
 // then moves onto that group (opacity applies after the filter).
 void SceneBuilder::filtered(const pugi::xml_node& el, Frame& f, const std::function<void()>& content) {
-  if (f.style.filter.empty()) {
+  const pugi::xml_node filter = f.style.filter.empty() ? pugi::xml_node() : usable_filter(f.style.filter);
+  if (!filter) {  // none, missing or unsupported (warned): drawn unfiltered, opacity as usual
     content();
     return;
   }
   const double opacity = f.style.opacity;
   f.style.opacity = 1;
-  with_filter(el, f, opacity, content);
+  with_filter(el, filter, f, opacity, content);
 }
 
 // A nested <svg> (use == nullptr), or a <symbol> / <svg> instanced by the <use> element `*use`:

@@ -83,8 +83,12 @@ class SceneBuilder {
   void collect_text(const pugi::xml_node& el, const Frame& f, bool preserve, TextLayout& t, int depth);
   // Filters (filter_emitter.cpp).
   void filtered(const pugi::xml_node& el, Frame& f, const std::function<void()>& content);
-  void with_filter(const pugi::xml_node& el, Frame& f, double opacity, const std::function<void()>& content);
+  void with_filter(const pugi::xml_node& el, const pugi::xml_node& filter, Frame& f, double opacity,
+                   const std::function<void()>& content);
   pugi::xml_node filter_reference(const std::string& value);
+  /// The <filter> `value` references when it exists and has only supported primitives (else a
+  /// warning and a null node: the element is drawn unfiltered).
+  pugi::xml_node usable_filter(const std::string& value);
   // Images (image_emitter.cpp).
   bool image_bytes(const std::string& href, std::string& bytes, std::string& file);
   void render_image(const pugi::xml_node& el, const Frame& f);

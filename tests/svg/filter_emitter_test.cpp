@@ -54,11 +54,12 @@ TEST(read_svg_filter, a_drop_shadow_is_resolved_to_canvas_pixels) {
 
 TEST(read_svg_filter, unsupported_primitives_warn_and_draw_the_element_unfiltered) {
   const Scene s = read("<filter id='f'><feTurbulence baseFrequency='0.05'/></filter>",
-                       "<rect width='10' height='10' filter='url(#f)'/>");
+                       "<rect width='10' height='10' opacity='0.5' filter='url(#f)'/>");
   EXPECT_TRUE(s.filters.empty());
   ASSERT_EQ(s.paths.size(), 1u);
   ASSERT_EQ(s.warnings.size(), 1u);
   EXPECT_NE(s.warnings[0].find("feTurbulence"), std::string::npos);
+  EXPECT_FLOAT_EQ(s.paths[0].opacity, 0.5f);  // the element's opacity still applies
 }
 
 TEST(read_svg_filter, empty_filters_and_empty_regions_hide_the_element) {
