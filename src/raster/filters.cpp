@@ -63,9 +63,9 @@ BlurPlan blur_plan(double sigma, bool adjoint) {
 template <typename T>
 void box_pass(const T* in, T* out, int n, int ch, int size, int lo) {
   double sum[4] = {0, 0, 0, 0};
-  for (int k = -lo; k <= size - 1 - lo; ++k)
-    if (k >= 0 && k < n)
-      for (int c = 0; c < ch; ++c) sum[c] += in[k * ch + c];
+  // The first window, [−lo, size − 1 − lo], within the line only: O(min(n, size)) for any size.
+  for (int k = std::max(0, -lo), last = std::min(n - 1, size - 1 - lo); k <= last; ++k)
+    for (int c = 0; c < ch; ++c) sum[c] += in[k * ch + c];
   for (int i = 0; i < n; ++i) {
     for (int c = 0; c < ch; ++c) out[i * ch + c] = static_cast<T>(sum[c] / size);
     const int leave = i - lo, enter = i - lo + size;
@@ -261,7 +261,9 @@ void flatten_group(svg::Scene& s, int g, const RenderOptions& o) {
   double reach = 2;
   for (const svg::FilterPrimitive& p : filter.primitives)
     reach += scale * (3 * std::max(p.std_dev_x, p.std_dev_y) + std::abs(p.offset.x) + std::abs(p.offset.y));
-  reach = std::min(reach, 4096.0);
+  // Content farther than the canvas' own size from it is left out of the region (its blur barely
+  // reaches in), which bounds the region at 9× the output whatever the filter asks.
+  reach = std::min(reach, std::max({64.0, static_cast<double>(o.width), static_cast<double>(o.height)}));
   const double ix0 = std::max(std::floor(bx0), -reach), iy0 = std::max(std::floor(by0), -reach);
   const double ix1 = std::min(std::ceil(bx1), o.width + reach), iy1 = std::min(std::ceil(by1), o.height + reach);
   std::vector<svg::Path> kept;
