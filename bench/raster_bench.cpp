@@ -54,6 +54,19 @@ std::string core_read(const std::string& path) {
   }
 }
 
+// Seconds of `rsvg-convert -w 256 -h 256 -a` (process included) per file it renders.
+std::vector<double> rsvg_seconds(const std::vector<std::string>& files) {
+  std::vector<double> out;
+  const std::string tmp = test::temp_dir() + "/aniclipart_bench_rsvg.png";
+  for (const auto& f : files) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const std::string cmd = "rsvg-convert -w 256 -h 256 -a '" + f + "' -o " + tmp + " 2>/dev/null";
+    if (std::system(cmd.c_str()) != 0) continue;
+    out.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+  }
+  return out;
+}
+
 double median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
   return v.empty() ? 0 : v[v.size() / 2];
@@ -80,13 +93,7 @@ void BM_openclipart_render_256(benchmark::State& state) {
       ours.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
     }
   }
-  const std::string tmp = test::temp_dir() + "/aniclipart_bench_rsvg.png";
-  for (const auto& f : files) {
-    const auto t0 = std::chrono::steady_clock::now();
-    const std::string cmd = "rsvg-convert -w 256 -h 256 -a '" + f + "' -o " + tmp + " 2>/dev/null";
-    if (std::system(cmd.c_str()) != 0) continue;
-    rsvg.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
-  }
+  rsvg = rsvg_seconds(files);
   state.counters["files"] = static_cast<double>(ours.size());
   state.counters["ours_median_ms"] = 1e3 * median(ours);
   state.counters["rsvg_convert_median_ms"] = 1e3 * median(rsvg);
@@ -182,13 +189,7 @@ void BM_openclipart_filters_render_256(benchmark::State& state) {
       ours.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
     }
   }
-  const std::string tmp = test::temp_dir() + "/aniclipart_bench_rsvg_filters.png";
-  for (const auto& f : files) {
-    const auto t0 = std::chrono::steady_clock::now();
-    const std::string cmd = "rsvg-convert -w 256 -h 256 -a '" + f + "' -o " + tmp + " 2>/dev/null";
-    if (std::system(cmd.c_str()) != 0) continue;
-    rsvg.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
-  }
+  rsvg = rsvg_seconds(files);
   state.counters["files"] = static_cast<double>(ours.size());
   state.counters["with_filters_applied"] = static_cast<double>(filtered);
   state.counters["ours_median_ms"] = 1e3 * median(ours);

@@ -5,6 +5,7 @@
 #include <memory>
 
 #include "aniclipart/raster/render_rgba.h"
+#include "aniclipart/svg/scene_groups.h"
 #include "parallel.h"
 
 namespace aniclipart::raster {
@@ -228,12 +229,6 @@ struct Result {
   bool linear = false;
 };
 
-int chain_contains(const svg::Scene& s, int group, int target) {
-  for (int g = group, guard = 0; g >= 0 && guard < 100000; g = s.opacity_groups[static_cast<size_t>(g)].parent, ++guard)
-    if (g == target) return 1;
-  return 0;
-}
-
 int nesting(const svg::Scene& s, int group) {
   int n = 0;
   for (int g = group; g >= 0 && n < 100000; g = s.opacity_groups[static_cast<size_t>(g)].parent) ++n;
@@ -249,7 +244,7 @@ void flatten_group(svg::Scene& s, int g, const RenderOptions& o) {
   og.filter = -1;
   std::vector<size_t> members;
   for (size_t i = 0; i < s.paths.size(); ++i)
-    if (chain_contains(s, s.paths[i].opacity_group, g)) members.push_back(i);
+    if (svg::group_within(s, s.paths[i].opacity_group, g)) members.push_back(i);
   if (members.empty() || filter.primitives.empty()) return;
   // The region's pixels (output), kept within reach of the visible canvas.
   double bx0 = 1e300, by0 = 1e300, bx1 = -1e300, by1 = -1e300;
@@ -273,7 +268,7 @@ void flatten_group(svg::Scene& s, int g, const RenderOptions& o) {
   // The group's subtree, re-rooted at g.
   std::vector<int> remap(s.opacity_groups.size(), -1);
   for (size_t k = 0; k < s.opacity_groups.size(); ++k)
-    if (chain_contains(s, static_cast<int>(k), g)) {
+    if (svg::group_within(s, static_cast<int>(k), g)) {
       remap[k] = static_cast<int>(sub.opacity_groups.size());
       sub.opacity_groups.push_back(s.opacity_groups[k]);
     }
@@ -478,13 +473,10 @@ RgbaImage run_filter(const svg::Filter& filter, const RgbaImage& source, int x0,
 }
 
 void filter_region(const svg::Scene& s, int group, double& x0, double& y0, double& x1, double& y1) {
-  x0 = y0 = 1e300, x1 = y1 = -1e300;
-  for (const svg::Path& p : s.paths) {
-    if (!chain_contains(s, p.opacity_group, group)) continue;
-    for (const svg::Contour& c : p.contours)
-      for (const svg::Vec2& v : c.points) x0 = std::min(x0, v.x), y0 = std::min(y0, v.y), x1 = std::max(x1, v.x), y1 = std::max(y1, v.y);
-  }
-  if (x0 > x1) return;
+  double b[4];
+  const bool any = svg::group_points_box(s, group, b);
+  x0 = b[0], y0 = b[1], x1 = b[2], y1 = b[3];
+  if (!any) return;
   const int f = s.opacity_groups[static_cast<size_t>(group)].filter;
   if (f < 0) return;
   const svg::Filter& fl = s.filters[static_cast<size_t>(f)];

@@ -2,6 +2,7 @@
 
 #include "aniclipart/imageio/png.h"
 #include "aniclipart/svg/length.h"
+#include "aniclipart/svg/scene_groups.h"
 
 #include <algorithm>
 #include <charconv>
@@ -278,16 +279,9 @@ std::string filter_id(size_t group, const std::string& prefix) {
 // userSpaceOnUse units with explicit subregions, results named r0, r1, ….
 void write_filter(std::string& o, const Scene& s, size_t g, const std::string& prefix) {
   const Filter& f = s.filters[static_cast<size_t>(s.opacity_groups[g].filter)];
-  double x0 = 1e300, y0 = 1e300, x1 = -1e300, y1 = -1e300;
-  for (const Path& p : s.paths) {
-    bool inside = false;
-    for (int k = p.opacity_group, guard = 0; k >= 0 && guard < 100000; k = s.opacity_groups[static_cast<size_t>(k)].parent, ++guard)
-      inside |= k == static_cast<int>(g);
-    if (!inside) continue;
-    for (const Contour& c : p.contours)
-      for (const Vec2& v : c.points) x0 = std::min(x0, v.x), y0 = std::min(y0, v.y), x1 = std::max(x1, v.x), y1 = std::max(y1, v.y);
-  }
-  if (x0 > x1) x0 = y0 = x1 = y1 = 0;
+  double b[4];
+  if (!group_points_box(s, static_cast<int>(g), b)) b[0] = b[1] = b[2] = b[3] = 0;
+  double x0 = b[0], y0 = b[1], x1 = b[2], y1 = b[3];
   x0 -= f.grow_left, y0 -= f.grow_top, x1 += f.grow_right, y1 += f.grow_bottom;
   o += "<filter id=\"" + filter_id(g, prefix) + "\" aniclipart:id=\"" + escape(f.id) +
        "\" filterUnits=\"userSpaceOnUse\" primitiveUnits=\"userSpaceOnUse\" x=\"" + num(x0) + "\" y=\"" + num(y0) +

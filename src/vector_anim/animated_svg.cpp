@@ -11,6 +11,7 @@
 
 #include "aniclipart/core/atomic_file.h"
 #include "aniclipart/core/error.h"
+#include "aniclipart/svg/scene_groups.h"
 #include "aniclipart/svg/write_svg.h"
 #include "frame_values.h"
 
@@ -183,7 +184,7 @@ std::string animated_svg(const VectorAnimation& animation, const AnimatedSvgOpti
     double u[4] = {1e300, 1e300, -1e300, -1e300}, b0[4] = {0, 0, 0, 0};
     for (size_t f = 0; f < a.frames.size(); ++f) {
       double b[4];
-      if (!detail::group_points_box(a.frames[f], static_cast<int>(g), b)) continue;
+      if (!svg::group_points_box(a.frames[f], static_cast<int>(g), b)) continue;
       if (f == 0) std::copy(b, b + 4, b0);
       u[0] = std::min(u[0], b[0]), u[1] = std::min(u[1], b[1]), u[2] = std::max(u[2], b[2]), u[3] = std::max(u[3], b[3]);
     }

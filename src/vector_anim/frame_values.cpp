@@ -1,6 +1,5 @@
 #include "frame_values.h"
 
-#include <algorithm>
 #include <charconv>
 
 namespace aniclipart::vector_anim::detail {
@@ -42,23 +41,6 @@ svg::Affine compose(const AffineParts& p) {
   const svg::Affine rot{std::cos(t), std::sin(t), -std::sin(t), std::cos(t), 0, 0};
   const svg::Affine skew{1, 0, k, 1, 0, 0};
   return svg::Affine::translate(p.tx, p.ty) * rot * skew * svg::Affine::scale(p.sx, p.sy);
-}
-
-bool group_points_box(const svg::Scene& s, int group, double box[4]) {
-  box[0] = box[1] = 1e300, box[2] = box[3] = -1e300;
-  for (const svg::Path& p : s.paths) {
-    bool inside = false;
-    for (int g = p.opacity_group, guard = 0; g >= 0 && g < static_cast<int>(s.opacity_groups.size()) && guard < 100000;
-         g = s.opacity_groups[static_cast<size_t>(g)].parent, ++guard)
-      inside |= g == group;
-    if (!inside) continue;
-    for (const svg::Contour& c : p.contours)
-      for (const svg::Vec2& v : c.points) {
-        box[0] = std::min(box[0], v.x), box[1] = std::min(box[1], v.y);
-        box[2] = std::max(box[2], v.x), box[3] = std::max(box[3], v.y);
-      }
-  }
-  return box[0] <= box[2];
 }
 
 }  // namespace aniclipart::vector_anim::detail

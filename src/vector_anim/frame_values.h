@@ -35,8 +35,4 @@ AffineParts decompose(const svg::Affine& m);
 /// The map AffineParts describe.
 svg::Affine compose(const AffineParts& p);
 
-/// The control-point box {x0, y0, x1, y1} of the paths inside opacity group `group` (canvas
-/// pixels); false when it has none.
-bool group_points_box(const svg::Scene& scene, int group, double box[4]);
-
 }  // namespace aniclipart::vector_anim::detail

@@ -190,27 +190,9 @@ TEST(rasterize_filtered, colour_primitives_match_the_plain_renderer_and_finite_d
 
 TEST(rasterize_filtered, gradient_through_blur_offset_and_merge_matches_finite_differences) {
   for (double sigma : {1.2, 2.6}) {  // the sampled Gaussian, then the box blurs
-    const svg::Scene s = shadow_scene(sigma);
-    const auto o = raster::fit_options(s, 40, 40);
-    const raster::FilteredLayout L = raster::make_filtered_layout(s, o);
-    const at::Tensor rest = raster::scene_points(s, o.view, at::kDouble).unsqueeze(0);
-    at::Generator gen = at::detail::createCPUGenerator(7);
-    const at::Tensor w = at::rand({1, 40, 40, 4}, gen, at::kDouble);
-    at::Tensor x = rest.clone().requires_grad_(true);
-    (raster::rasterize_filtered(L, x) * w).sum().backward();
-    const at::Tensor g = x.grad();
-    for (int64_t k : {0, 3, 6, 9}) {
-      for (int c = 0; c < 2; ++c) {
-        const double eps = 1e-4;
-        at::Tensor plus = rest.clone(), minus = rest.clone();
-        plus[0][k][c] += eps;
-        minus[0][k][c] -= eps;
-        const double fd = ((raster::rasterize_filtered(L, plus) * w).sum() - (raster::rasterize_filtered(L, minus) * w).sum())
-                              .item<double>() / (2 * eps);
-        const double an = g[0][k][c].item<double>();
-        EXPECT_NEAR(an, fd, 1e-3 * std::max(1.0, std::abs(fd))) << "sigma " << sigma << " point " << k << "." << c;
-      }
-    }
+    double magnitude = 0;
+    EXPECT_LT(gradient_error(shadow_scene(sigma), &magnitude), 1e-3) << "sigma " << sigma;
+    EXPECT_GT(magnitude, 1.0);  // the points do move the image
   }
 }
 
