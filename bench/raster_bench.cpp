@@ -72,6 +72,33 @@ double median(std::vector<double> v) {
   return v.empty() ? 0 : v[v.size() / 2];
 }
 
+// Seconds of parse (+ normalize) + render at 256² per file we read; `with_filters` counts the
+// files whose scene has filters.
+std::vector<double> ours_seconds(const std::vector<std::string>& files, bool normalize, size_t* with_filters) {
+  std::vector<double> out;
+  if (with_filters) *with_filters = 0;
+  for (const auto& f : files) {
+    const auto t0 = std::chrono::steady_clock::now();
+    try {
+      svg::Scene s = svg::read_svg_file(f);
+      if (normalize) s = svg::normalize(s, {});
+      if (with_filters) *with_filters += !s.filters.empty();
+      benchmark::DoNotOptimize(raster::render_scene(s, raster::fit_options(s, 256, 256)));
+    } catch (const Error&) {
+      continue;
+    }
+    out.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+  }
+  return out;
+}
+
+void set_rsvg_counters(benchmark::State& state, const std::vector<double>& ours, const std::vector<double>& rsvg) {
+  state.counters["files"] = static_cast<double>(ours.size());
+  state.counters["ours_median_ms"] = 1e3 * median(ours);
+  state.counters["rsvg_convert_median_ms"] = 1e3 * median(rsvg);
+  state.counters["ratio_rsvg_over_ours"] = median(rsvg) / std::max(1e-12, median(ours));
+}
+
 // Per-file median seconds of parse + normalize + render at 256², and of `rsvg-convert -w 256 -h 256 -a`.
 void BM_openclipart_render_256(benchmark::State& state) {
   const auto files = openclipart_sample(40);
@@ -79,25 +106,9 @@ void BM_openclipart_render_256(benchmark::State& state) {
     state.SkipWithError("openclipart-svg is not installed");
     return;
   }
-  std::vector<double> ours, rsvg;
-  for (auto _ : state) {
-    ours.clear();
-    for (const auto& f : files) {
-      const auto t0 = std::chrono::steady_clock::now();
-      try {
-        svg::Scene s = svg::normalize(svg::read_svg_file(f), {});
-        benchmark::DoNotOptimize(raster::render_scene(s, raster::fit_options(s, 256, 256)));
-      } catch (const Error&) {
-        continue;
-      }
-      ours.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
-    }
-  }
-  rsvg = rsvg_seconds(files);
-  state.counters["files"] = static_cast<double>(ours.size());
-  state.counters["ours_median_ms"] = 1e3 * median(ours);
-  state.counters["rsvg_convert_median_ms"] = 1e3 * median(rsvg);
-  state.counters["ratio_rsvg_over_ours"] = median(rsvg) / std::max(1e-12, median(ours));
+  std::vector<double> ours;
+  for (auto _ : state) ours = ours_seconds(files, true, nullptr);
+  set_rsvg_counters(state, ours, rsvg_seconds(files));
 }
 BENCHMARK(BM_openclipart_render_256)->Iterations(1)->Unit(benchmark::kMillisecond);
 
@@ -172,29 +183,11 @@ void BM_openclipart_filters_render_256(benchmark::State& state) {
     state.SkipWithError("openclipart-svg is not installed");
     return;
   }
-  std::vector<double> ours, rsvg;
+  std::vector<double> ours;
   size_t filtered = 0;
-  for (auto _ : state) {
-    ours.clear();
-    filtered = 0;
-    for (const auto& f : files) {
-      const auto t0 = std::chrono::steady_clock::now();
-      try {
-        svg::Scene s = svg::read_svg_file(f);
-        filtered += !s.filters.empty();
-        benchmark::DoNotOptimize(raster::render_scene(s, raster::fit_options(s, 256, 256)));
-      } catch (const Error&) {
-        continue;
-      }
-      ours.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
-    }
-  }
-  rsvg = rsvg_seconds(files);
-  state.counters["files"] = static_cast<double>(ours.size());
+  for (auto _ : state) ours = ours_seconds(files, false, &filtered);
+  set_rsvg_counters(state, ours, rsvg_seconds(files));
   state.counters["with_filters_applied"] = static_cast<double>(filtered);
-  state.counters["ours_median_ms"] = 1e3 * median(ours);
-  state.counters["rsvg_convert_median_ms"] = 1e3 * median(rsvg);
-  state.counters["ratio_rsvg_over_ours"] = median(rsvg) / std::max(1e-12, median(ours));
 }
 BENCHMARK(BM_openclipart_filters_render_256)->Iterations(1)->Unit(benchmark::kMillisecond);
 

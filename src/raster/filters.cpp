@@ -183,8 +183,7 @@ void blend_function(svg::FilterPrimitive::BlendMode m, const float* cb, const fl
   }
 }
 
-// One pixel of feComposite (premultiplied i1 `op` i2), feBlend (i1 = source on top, i2 =
-// backdrop) and feColorMatrix (on the un-premultiplied colour), into out.
+// One pixel of feComposite: premultiplied i1 `op` i2, into out.
 void composite_pixel(const svg::FilterPrimitive& p, const float* i1, const float* i2, float* out) {
   using Op = svg::FilterPrimitive::Operator;
   const float a1 = i1[3], a2 = i2[3];
@@ -204,6 +203,7 @@ void composite_pixel(const svg::FilterPrimitive& p, const float* i1, const float
     for (int c = 0; c < 3; ++c) out[c] = std::min(out[c], out[3]);
 }
 
+// One pixel of feBlend: s (in, on top) over b (in2, the backdrop) with the blend function.
 void blend_pixel(const svg::FilterPrimitive& p, const float* s, const float* b, float* out) {
   const float as = s[3], ab = b[3];
   out[3] = as + ab - as * ab;
@@ -213,6 +213,7 @@ void blend_pixel(const svg::FilterPrimitive& p, const float* s, const float* b, 
   for (int c = 0; c < 3; ++c) out[c] = s[c] * (1 - ab) + b[c] * (1 - as) + as * ab * r[c];
 }
 
+// One pixel of feColorMatrix: the 4 × 5 matrix on the un-premultiplied colour, clamped.
 void color_matrix_pixel(const std::vector<double>& m, const float* in, float* out) {
   const float a = in[3];
   const double c[4] = {a > 0 ? in[0] / a : 0.0, a > 0 ? in[1] / a : 0.0, a > 0 ? in[2] / a : 0.0, a};
