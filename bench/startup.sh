@@ -34,8 +34,19 @@ row "aniclipart inspect" "'$bin' inspect '$svg'"
 row "aniclipart render (PNG)" "'$bin' render '$svg' -o '$tmp/o.png'"
 row "aniclipart normalize" "'$bin' normalize '$svg' -o '$tmp/n.svg'"
 row "aniclipart rig" "'$bin' rig '$svg' -o '$tmp/rig2.json'"
+# export: a 24-frame animation of every keypoint swaying (made once by `pose --anim`).
+/usr/bin/python3 - "$tmp/rig.json" "$tmp/poses.json" <<'PY'
+import json, math, sys
+rig = json.load(open(sys.argv[1]))
+frames = [[[x + 0.05 * math.sin(2 * math.pi * f / 24) * (200 - y), y] for x, y in rig["keypoints"]] for f in range(24)]
+json.dump({"frames": frames}, open(sys.argv[2], "w"))
+PY
+"$bin" pose "$tmp/rig.json" --poses "$tmp/poses.json" --anim "$tmp/anim.json" >/dev/null 2>&1
+row "aniclipart export (animated SVG)" "'$bin' export '$tmp/anim.json' -o '$tmp/e.svg'"
+row "aniclipart export (GIF, 24 frames)" "'$bin' export '$tmp/anim.json' -o '$tmp/e.gif'"
 full=$(dirname "$bin")/aniclipart-full
 if [ -x "$full" ]; then
   row "aniclipart-full --version (LibTorch loaded)" "'$full' --version"
   row "aniclipart-full render (PNG)" "'$full' render '$svg' -o '$tmp/f.png'"
+  row "aniclipart-full export (GIF, 24 frames)" "'$full' export '$tmp/anim.json' -o '$tmp/f.gif'"
 fi

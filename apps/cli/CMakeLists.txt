@@ -2,7 +2,7 @@
 # Three binaries: `aniclipart-full` has every command (LibTorch, the video libraries, …);
 # `aniclipart` is the front users call: it runs render, inspect, normalize and --version itself
 # (linked without LibTorch, so it starts in milliseconds), execs `aniclipart-rig` (CGAL, OpenCV, no
-# LibTorch) for rig and aniclipart-full for the rest.
+# LibTorch) for rig, `aniclipart-export` (no LibTorch) for export and aniclipart-full for the rest.
 set(cli_sources main.cpp)
 foreach(f command_render.cpp command_inspect.cpp command_normalize.cpp command_dev.cpp command_rig.cpp command_pose.cpp
     command_export.cpp command_eval.cpp command_animate.cpp command_studio.cpp command_batch.cpp)
@@ -36,5 +36,10 @@ add_executable(aniclipart-rig launcher.cpp command_rig.cpp)
 target_compile_definitions(aniclipart-rig PRIVATE ANICLIPART_LAUNCHER_RIG=1)
 target_link_libraries(aniclipart-rig PRIVATE aniclipart::core aniclipart::svg aniclipart::rig aniclipart::imageio
                       CLI11::CLI11 nlohmann_json::nlohmann_json)
-add_dependencies(aniclipart aniclipart-full aniclipart-rig)  # building the front builds what it hands over to
-install(TARGETS aniclipart aniclipart-rig aniclipart-full RUNTIME DESTINATION bin)
+# export: baking on plain arrays (Eigen) and the encoders, no LibTorch.
+add_executable(aniclipart-export launcher.cpp command_export.cpp)
+target_compile_definitions(aniclipart-export PRIVATE ANICLIPART_LAUNCHER_EXPORT=1)
+target_link_libraries(aniclipart-export PRIVATE aniclipart::core aniclipart::anim_core aniclipart::svg
+                      CLI11::CLI11 nlohmann_json::nlohmann_json)
+add_dependencies(aniclipart aniclipart-full aniclipart-rig aniclipart-export)  # building the front builds what it hands over to
+install(TARGETS aniclipart aniclipart-rig aniclipart-export aniclipart-full RUNTIME DESTINATION bin)

@@ -9,7 +9,7 @@
 
 #include "aniclipart/anim/animation.h"
 #include "aniclipart/anim/export_animation.h"
-#include "aniclipart/anim/playback.h"
+#include "aniclipart/anim/baked.h"
 #include "aniclipart/core/error.h"
 #include "aniclipart/svg/parse_color.h"
 #include "commands.h"
@@ -70,8 +70,8 @@ void run_export(const ExportArgs& a) {
   o.linear = a.linear;
   o.overlay = !a.no_overlay;
   const anim::Animation an = anim::read_animation(a.input);
-  const anim::Playback p = anim::play(an, a.input);
-  const auto written = anim::export_animation(p, a.output, format, o);
+  const anim::BakedAnimation baked = anim::bake(an, a.input);
+  const auto written = anim::export_animation(baked, a.output, format, o);
   std::fprintf(stderr, "aniclipart: wrote %s (%s, %lld frames%s)\n", written.size() == 1 ? written[0].c_str() : a.output.c_str(),
                anim::export_format_name(format).c_str(), static_cast<long long>(an.frames),
                written.size() > 1 ? str_cat(", ", written.size(), " files").c_str() : "");

@@ -75,7 +75,7 @@ void run_pose(const PoseArgs& a) {
   // The poses as an animation of explicit per-frame keypoints (no loop schedule).
   anim::Animation an;
   an.width = r.width, an.height = r.height;
-  an.trajectory = read_poses(a.poses, r.keypoints.size());
+  an.trajectory = anim::trajectory_from_tensor(read_poses(a.poses, r.keypoints.size()));
   an.frames = an.trajectory.size(0);
   an.fps = a.fps;
   an.loop_count = 0;

@@ -1,9 +1,11 @@
 // aniclipart — the command-line tool's front. render, inspect, normalize and --version run here, in
 // a process without LibTorch that starts in milliseconds; rig is handed to aniclipart-rig (CGAL and
-// OpenCV, still no LibTorch), every other command to aniclipart-full — by exec, with the same
+// OpenCV, still no LibTorch), export to aniclipart-export (the same plus Eigen and the video
+// libraries, no LibTorch), every other command to aniclipart-full — by exec, with the same
 // arguments, so each behaves exactly as if called directly. The binaries are found beside this one
-// (or through $ANICLIPART_RIG, $ANICLIPART_FULL). Built with ANICLIPART_LAUNCHER_RIG, this file is
-// aniclipart-rig.
+// (or through $ANICLIPART_RIG, $ANICLIPART_EXPORT, $ANICLIPART_FULL). Built with
+// ANICLIPART_LAUNCHER_RIG or ANICLIPART_LAUNCHER_EXPORT, this file is aniclipart-rig or
+// aniclipart-export.
 #include <CLI/CLI.hpp>
 #include <unistd.h>
 
@@ -45,12 +47,17 @@ int main(int argc, char** argv) {
   CLI::App app{"aniclipart: text-guided animation of static clipart (SVG, PNG)", "aniclipart"};
   app.require_subcommand(1);
   app.set_version_flag("--version", aniclipart::cli::version_text());
-#ifdef ANICLIPART_LAUNCHER_RIG
+#if defined(ANICLIPART_LAUNCHER_RIG)
   // aniclipart-rig: rigging needs CGAL and OpenCV but no LibTorch.
   if (first != "rig") hand_over(sibling("aniclipart-full", "ANICLIPART_FULL"), argv);
   aniclipart::cli::add_rig_command(app);
+#elif defined(ANICLIPART_LAUNCHER_EXPORT)
+  // aniclipart-export: playback on plain arrays (Eigen) and the encoders, no LibTorch.
+  if (first != "export") hand_over(sibling("aniclipart-full", "ANICLIPART_FULL"), argv);
+  aniclipart::cli::add_export_command(app);
 #else
   if (first == "rig") hand_over(sibling("aniclipart-rig", "ANICLIPART_RIG"), argv);
+  if (first == "export") hand_over(sibling("aniclipart-export", "ANICLIPART_EXPORT"), argv);
   if (!(first == "render" || first == "inspect" || first == "normalize" || first == "--version"))
     hand_over(sibling("aniclipart-full", "ANICLIPART_FULL"), argv);
   aniclipart::cli::add_render_command(app);

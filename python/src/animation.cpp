@@ -38,15 +38,15 @@ void bind_animation(py::module_& m) {
       .def_readonly("width", &anim::Animation::width)
       .def_readonly("height", &anim::Animation::height)
       .def_readonly("rig_json", &anim::Animation::rig_json)
-      .def_property_readonly("trajectory", [](const anim::Animation& a) { return a.trajectory; },
+      .def_property_readonly("trajectory", [](const anim::Animation& a) { return anim::trajectory_tensor(a.trajectory); },
                              "the stored trajectories (float64; shape depends on the kind)")
       .def_property_readonly("kind", [](const anim::Animation& a) { return anim::trajectory_kind_name(a.kind); })
       .def("frame_keypoints", [](const anim::Animation& a) { return anim::frame_keypoints(anim::play(a)); },
            "keypoints of every video frame, [N, K, 2] float64 canvas px")
-      .def("frame_scenes", [](const anim::Animation& a) { return anim::frame_scenes(anim::play(a)); },
+      .def("frame_scenes", [](const anim::Animation& a) { return anim::frame_scenes(anim::bake(a)); },
            "one posed Scene per video frame")
       .def("render", [](const anim::Animation& a, int width, int height) {
-        const auto frames = anim::render_frames(anim::play(a), width, height, a.background);
+        const auto frames = anim::render_frames(anim::bake(a), width, height, a.background);
         at::Tensor out = at::empty({static_cast<int64_t>(frames.size()), height, width, 4}, at::kByte);
         for (size_t i = 0; i < frames.size(); ++i)
           std::memcpy(out[static_cast<int64_t>(i)].data_ptr<uint8_t>(), frames[i].pixels.data(), frames[i].pixels.size());
@@ -57,7 +57,7 @@ void bind_animation(py::module_& m) {
         anim::ExportOptions o;
         o.width = width, o.height = height;
         py::gil_scoped_release release;
-        return anim::export_animation(anim::play(a, path), path, f, o);
+        return anim::export_animation(anim::bake(a, path), path, f, o);
       }, py::arg("path"), py::arg("format") = "", py::arg("width") = 0, py::arg("height") = 0,
          "Writes the animation as gif, mp4, webp, png (a folder), sprite, svg, svg-frames (a folder), lottie, "
          "dotlottie or html (format from the extension when not given). Returns the files written.");

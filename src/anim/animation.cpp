@@ -1,7 +1,6 @@
 // anim.json: reading, writing and validating the animation file.
 #include "aniclipart/anim/animation.h"
 
-#include <ATen/ATen.h>
 #include <nlohmann/json.hpp>
 
 #include <cmath>
@@ -23,41 +22,48 @@ using json = nlohmann::json;
 constexpr const char* kFormat = "aniclipart-animation";
 constexpr int kVersion = 1;
 
-// A float64 tensor of any rank as nested JSON arrays.
-json tensor_to_json(const at::Tensor& t) {
-  const at::Tensor c = t.to(at::kCPU, at::kDouble).contiguous();
-  if (c.dim() == 0) return c.item<double>();
+// A trajectory as three levels of nested JSON arrays.
+json trajectory_to_json(const Trajectory& t) {
   json a = json::array();
-  for (int64_t i = 0; i < c.size(0); ++i) a.push_back(tensor_to_json(c[i]));
+  for (int64_t i = 0; i < t.size(0); ++i) {
+    json b = json::array();
+    for (int64_t j = 0; j < t.size(1); ++j) {
+      json c = json::array();
+      for (int64_t k = 0; k < t.size(2); ++k) c.push_back(t.at(i, j, k));
+      b.push_back(std::move(c));
+    }
+    a.push_back(std::move(b));
+  }
   return a;
 }
 
-// Nested arrays of numbers with exactly `rank` levels and rectangular sizes → float64 tensor.
-at::Tensor tensor_from_json(const json& j, int rank, const std::string& file, const std::string& field) {
-  std::vector<int64_t> sizes;
+// Three levels of nested arrays of finite numbers with rectangular sizes → Trajectory.
+Trajectory trajectory_from_json(const json& j, const std::string& file, const std::string& field) {
+  constexpr int rank = 3;
+  Trajectory t;
   const json* cur = &j;
   for (int r = 0; r < rank; ++r) {
     if (!cur->is_array() || cur->empty())
       throw input_error(file, str_cat("\"", field, "\" must be a non-empty ", rank, "-level array of numbers"));
-    sizes.push_back(static_cast<int64_t>(cur->size()));
+    t.shape[r] = static_cast<int64_t>(cur->size());
     cur = &(*cur)[0];
   }
-  std::vector<double> values;
+  t.values.reserve(static_cast<size_t>(t.shape[0] * t.shape[1] * t.shape[2]));
   std::function<void(const json&, int)> walk = [&](const json& node, int level) {
     if (level == rank) {
       if (!node.is_number()) throw input_error(file, str_cat("\"", field, "\" holds a value that is not a number"));
       const double v = node.get<double>();
       if (!std::isfinite(v)) throw input_error(file, str_cat("\"", field, "\" holds a non-finite number"));
-      values.push_back(v);
+      t.values.push_back(v);
       return;
     }
-    if (!node.is_array() || static_cast<int64_t>(node.size()) != sizes[level])
-      throw input_error(file, str_cat("\"", field, "\" is not rectangular: expected ", sizes[level],
+    if (!node.is_array() || static_cast<int64_t>(node.size()) != t.shape[level])
+      throw input_error(file, str_cat("\"", field, "\" is not rectangular: expected ", t.shape[level],
                                       " entries at level ", level));
     for (const auto& e : node) walk(e, level + 1);
   };
   walk(j, 0);
-  return at::tensor(values, at::kDouble).reshape(sizes);
+  return t;
 }
 
 std::string color_hex(const svg::Rgba& c) {
@@ -92,6 +98,22 @@ double number(const json& j, const char* name, const std::string& file, const ch
 
 }  // namespace
 
+DeformMethod parse_deform_method(const std::string& name, const std::string& what) {
+  if (name == "arap") return DeformMethod::Arap;
+  if (name == "lbs") return DeformMethod::Lbs;
+  if (name == "none") return DeformMethod::None;
+  throw usage_error(str_cat(what, " must be arap, lbs or none, got \"", name, "\""));
+}
+
+std::string deform_method_name(DeformMethod method) {
+  switch (method) {
+    case DeformMethod::Arap: return "arap";
+    case DeformMethod::Lbs: return "lbs";
+    case DeformMethod::None: return "none";
+  }
+  return "arap";
+}
+
 std::string trajectory_kind_name(TrajectoryKind kind) {
   switch (kind) {
     case TrajectoryKind::Bezier: return "bezier";
@@ -107,7 +129,8 @@ void validate_animation(const Animation& a, const std::string& file) {
   if (a.frames < 1) throw input_error(file, "frames must be at least 1");
   if (!(a.fps > 0) || !std::isfinite(a.fps)) throw input_error(file, "fps must be a positive number");
   if (!(a.handle_weight > 0)) throw input_error(file, "deformation.handle_weight must be positive");
-  if (!a.trajectory.defined()) throw input_error(file, "the animation has no trajectories");
+  if (a.trajectory.empty() || a.trajectory.values.size() != static_cast<size_t>(a.trajectory.size(0) * a.trajectory.size(1) * a.trajectory.size(2)))
+    throw input_error(file, "the animation has no trajectories (or their values do not fill their shape)");
   if (a.kind != TrajectoryKind::Frames) {
     if (a.loop_count < 0 || a.frames < 2 * a.loop_count)
       throw input_error(file, str_cat("loop_count ", a.loop_count, " needs at least ", 2 * a.loop_count,
@@ -115,24 +138,24 @@ void validate_animation(const Animation& a, const std::string& file) {
   }
   const rig::Rig r = rig::rig_from_json(a.rig_json, file + " (rig)");
   const int64_t k = static_cast<int64_t>(r.keypoints.size());
-  const at::Tensor& t = a.trajectory;
+  const Trajectory& t = a.trajectory;
   const int64_t q = a.kind == TrajectoryKind::Frames ? a.frames : motion::loop_schedule(a.frames, a.loop_count).num_poses;
   auto shape_error = [&](const std::string& expected) {
     return input_error(file, str_cat("trajectories (", trajectory_kind_name(a.kind), ") must have shape ", expected,
-                                     ", got ", t.sizes()));
+                                     ", got [", t.size(0), ", ", t.size(1), ", ", t.size(2), "]"));
   };
   switch (a.kind) {
     case TrajectoryKind::Bezier:
-      if (t.dim() != 3 || t.size(0) != k || t.size(1) < 2 || t.size(2) != 2) throw shape_error(str_cat("[", k, ", n+1 >= 2, 2]"));
+      if (t.size(0) != k || t.size(1) < 2 || t.size(2) != 2) throw shape_error(str_cat("[", k, ", n+1 >= 2, 2]"));
       break;
     case TrajectoryKind::Poses:
     case TrajectoryKind::Frames:
-      if (t.dim() != 3 || t.size(0) != q || t.size(1) != k || t.size(2) != 2) throw shape_error(str_cat("[", q, ", ", k, ", 2]"));
+      if (t.size(0) != q || t.size(1) != k || t.size(2) != 2) throw shape_error(str_cat("[", q, ", ", k, ", 2]"));
       break;
     case TrajectoryKind::Points: {
       int64_t p = 0;
       for (const auto& c : r.contours) p += static_cast<int64_t>(c.points.size());
-      if (t.dim() != 3 || t.size(0) != q || t.size(1) != p || t.size(2) != 2) throw shape_error(str_cat("[", q, ", ", p, ", 2]"));
+      if (t.size(0) != q || t.size(1) != p || t.size(2) != 2) throw shape_error(str_cat("[", q, ", ", p, ", 2]"));
       if (a.deformation != DeformMethod::None)
         throw input_error(file, "trajectories of kind \"points\" need deformation \"none\"");
       if (rig::is_bitmap_rig(r))
@@ -160,11 +183,11 @@ std::string animation_to_json(const Animation& a) {
     case TrajectoryKind::Bezier:
       tr["order"] = a.trajectory.size(1) - 1;
       tr["pin_start"] = a.pin_start;
-      tr["control_points"] = tensor_to_json(a.trajectory);
+      tr["control_points"] = trajectory_to_json(a.trajectory);
       break;
-    case TrajectoryKind::Poses: tr["poses"] = tensor_to_json(a.trajectory); break;
-    case TrajectoryKind::Frames: tr["frames"] = tensor_to_json(a.trajectory); break;
-    case TrajectoryKind::Points: tr["poses"] = tensor_to_json(a.trajectory); break;
+    case TrajectoryKind::Poses: tr["poses"] = trajectory_to_json(a.trajectory); break;
+    case TrajectoryKind::Frames: tr["frames"] = trajectory_to_json(a.trajectory); break;
+    case TrajectoryKind::Points: tr["poses"] = trajectory_to_json(a.trajectory); break;
   }
   j["trajectories"] = std::move(tr);
   try {
@@ -224,16 +247,16 @@ Animation animation_from_json(const std::string& text, const std::string& file) 
   a.kind = parse_kind(tr["kind"].get<std::string>(), file);
   switch (a.kind) {
     case TrajectoryKind::Bezier:
-      a.trajectory = tensor_from_json(field(tr, "control_points", file, "trajectories."), 3, file,
+      a.trajectory = trajectory_from_json(field(tr, "control_points", file, "trajectories."), file,
                                       "trajectories.control_points");
       a.pin_start = tr.value("pin_start", true);
       break;
     case TrajectoryKind::Poses:
     case TrajectoryKind::Points:
-      a.trajectory = tensor_from_json(field(tr, "poses", file, "trajectories."), 3, file, "trajectories.poses");
+      a.trajectory = trajectory_from_json(field(tr, "poses", file, "trajectories."), file, "trajectories.poses");
       break;
     case TrajectoryKind::Frames:
-      a.trajectory = tensor_from_json(field(tr, "frames", file, "trajectories."), 3, file, "trajectories.frames");
+      a.trajectory = trajectory_from_json(field(tr, "frames", file, "trajectories."), file, "trajectories.frames");
       break;
   }
   const json& rig = field(j, "rig", file);

@@ -24,22 +24,6 @@ at::Tensor triangles_tensor(const std::vector<std::array<int, 3>>& tris) {
 
 }  // namespace
 
-DeformMethod parse_deform_method(const std::string& name, const std::string& what) {
-  if (name == "arap") return DeformMethod::Arap;
-  if (name == "lbs") return DeformMethod::Lbs;
-  if (name == "none") return DeformMethod::None;
-  throw usage_error(str_cat(what, " must be arap, lbs or none, got \"", name, "\""));
-}
-
-std::string deform_method_name(DeformMethod method) {
-  switch (method) {
-    case DeformMethod::Arap: return "arap";
-    case DeformMethod::Lbs: return "lbs";
-    case DeformMethod::None: return "none";
-  }
-  return "arap";
-}
-
 at::Tensor rest_keypoints(const rig::Rig& rig) { return points_tensor(rig.keypoints); }
 
 at::Tensor rest_scene_points(const RiggedClipart& rigged) {
@@ -99,7 +83,7 @@ Deformer make_deformer(const RiggedClipart& rigged, DeformMethod method, double 
   d.binding.layer = at::tensor(lay, at::kLong);
   d.binding.triangle = at::tensor(tri, at::kLong);
   d.binding.bary = at::tensor(bary, at::kDouble).reshape({-1, 3});
-  d.scene_order = rigged.scene_order;
+  d.scene_order = at::tensor(rigged.scene_order, at::kLong);
   return d;
 }
 

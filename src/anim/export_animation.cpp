@@ -1,8 +1,6 @@
 // export_animation: one entry point for every output format.
 #include "aniclipart/anim/export_animation.h"
 
-#include <ATen/ATen.h>
-
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
@@ -36,35 +34,33 @@ video::Rgb8 rgb8(const std::optional<svg::Rgba>& c) {
   return {byte(c->r * a + (1 - a)), byte(c->g * a + (1 - a)), byte(c->b * a + (1 - a))};
 }
 
-std::vector<svg::Vec2> row_points(const at::Tensor& t) {  // [n, 2] float64 CPU
-  const at::Tensor c = t.to(at::kCPU, at::kDouble).contiguous();
-  std::vector<svg::Vec2> out(static_cast<size_t>(c.size(0)));
-  const double* d = c.data_ptr<double>();
-  for (size_t i = 0; i < out.size(); ++i) out[i] = {d[2 * i], d[2 * i + 1]};
+template <typename T>
+std::vector<T> per_frame(const std::vector<T>& per_pose, const motion::LoopSchedule& schedule) {
+  std::vector<T> out;
+  out.reserve(schedule.frame_pose.size());
+  for (const int64_t q : schedule.frame_pose) out.push_back(per_pose.at(static_cast<size_t>(q)));
   return out;
 }
 
-vector_anim::PreviewOverlay make_overlay(const Playback& p) {
+vector_anim::PreviewOverlay make_overlay(const BakedAnimation& b) {
   vector_anim::PreviewOverlay o;
-  if (!p.pose_keypoints.defined()) return o;
-  const at::Tensor fk = frame_keypoints(p);  // [N, K, 2]
-  for (int64_t f = 0; f < fk.size(0); ++f) o.keypoints_per_frame.push_back(row_points(fk[f]));
-  o.bones = p.rigged.rig.bones;
-  for (size_t l = 0; l < p.pose_layer_vertices.size(); ++l) {
-    o.layer_triangles.push_back(p.rigged.rig.layers[l].mesh.triangles);
-    const at::Tensor v = motion::expand_to_frames(p.pose_layer_vertices[l], p.schedule);
-    std::vector<std::vector<svg::Vec2>> frames;
-    for (int64_t f = 0; f < v.size(0); ++f) frames.push_back(row_points(v[f]));
-    o.layer_vertices_per_frame.push_back(std::move(frames));
+  if (b.keypoints_per_pose.empty()) return o;
+  o.keypoints_per_frame = per_frame(b.keypoints_per_pose, b.schedule);
+  o.bones = b.rigged.rig.bones;
+  for (size_t l = 0; l < b.layer_vertices_per_pose.size(); ++l) {
+    o.layer_triangles.push_back(b.rigged.rig.layers[l].mesh.triangles);
+    o.layer_vertices_per_frame.push_back(per_frame(b.layer_vertices_per_pose[l], b.schedule));
   }
   // Trajectories: each keypoint's path through the unique poses (finely sampled for Bézier curves).
-  at::Tensor path = p.pose_keypoints;
-  if (p.anim.kind == TrajectoryKind::Bezier) {
-    Animation fine = p.anim;
+  std::vector<PointList> path = b.keypoints_per_pose;
+  if (b.anim.kind == TrajectoryKind::Bezier) {
+    Animation fine = b.anim;
     fine.frames = 64, fine.loop_count = 0;
-    path = pose_keypoints(fine);
+    path = keypoints_per_pose(fine, b.rigged.rig);
   }
-  for (int64_t k = 0; k < path.size(1); ++k) o.trajectories.push_back(row_points(path.select(1, k)));
+  o.trajectories.assign(path.empty() ? 0 : path[0].size(), {});
+  for (const PointList& pose : path)
+    for (size_t k = 0; k < pose.size(); ++k) o.trajectories[k].push_back(pose[k]);
   return o;
 }
 
@@ -121,7 +117,7 @@ bool is_vector_format(ExportFormat f) {
          f == ExportFormat::DotLottie || f == ExportFormat::Html;
 }
 
-std::vector<std::string> export_animation(const Playback& p, const std::string& path, ExportFormat format,
+std::vector<std::string> export_animation(const BakedAnimation& p, const std::string& path, ExportFormat format,
                                           const ExportOptions& o) {
   const double fps = o.fps ? *o.fps : p.anim.fps;
   if (!(fps > 0) || !std::isfinite(fps)) throw usage_error(str_cat("fps must be a positive number, got ", fps));

@@ -1,7 +1,6 @@
 // rigged: rig.json + its normalized scene → the bound scene (rig contours in scene order).
 #include "aniclipart/anim/rigged.h"
 
-#include <ATen/ATen.h>
 #include <nlohmann/json.hpp>
 
 #include <vector>
@@ -18,7 +17,6 @@ RiggedClipart make_rigged(const rig::Rig& rig, const std::string& scene_svg, con
   out.scene_svg = scene_svg;
   if (rig::is_bitmap_rig(rig)) {  // a texture carried by the mesh: no paths, no bindings
     out.scene.width = rig.width, out.scene.height = rig.height;
-    out.scene_order = at::zeros({0}, at::kLong);
     out.rig_json = rig::rig_to_json(rig, "");
     return out;
   }
@@ -38,13 +36,12 @@ RiggedClipart make_rigged(const rig::Rig& rig, const std::string& scene_svg, con
   if (static_cast<int64_t>(rig.bindings.size()) != start.back())
     throw input_error(file, str_cat(rig.bindings.size(), " bindings for ", start.back(), " contour points"));
   // Contours are bound in rig order; the scene lists them path by path (a stable regrouping).
-  std::vector<int64_t> order;
+  std::vector<int64_t>& order = out.scene_order;
   order.reserve(start.back());
   for (size_t p = 0; p < out.scene.paths.size(); ++p)
     for (size_t c = 0; c < rig.contours.size(); ++c)
       if (rig.contour_path[c] == static_cast<int>(p))
         for (int64_t i = start[c]; i < start[c + 1]; ++i) order.push_back(i);
-  out.scene_order = at::tensor(order, at::kLong);
   out.rig_json = rig::rig_to_json(rig, scene_svg);
   return out;
 }

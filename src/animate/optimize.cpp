@@ -15,10 +15,12 @@
 #include "aniclipart/animate/lr_schedule.h"
 #include "aniclipart/animate/point_mlp.h"
 #include "aniclipart/animate/skeleton_loss.h"
+#include "aniclipart/anim/animation_tensors.h"
 #include "aniclipart/core/atomic_file.h"
 #include "aniclipart/core/error.h"
 #include "aniclipart/models/io/safetensors.h"
 #include "aniclipart/motion/bezier.h"
+#include "aniclipart/motion/schedule_tensors.h"
 #include "aniclipart/motion/trajectories.h"
 #include "aniclipart/raster/rasterize.h"
 #include "aniclipart/raster/render.h"
@@ -294,7 +296,7 @@ anim::Animation AnimationOptimizer::animation(const std::string& settings_json) 
   a.kind = m.kind == ParamKind::Bezier  ? anim::TrajectoryKind::Bezier
            : m.kind == ParamKind::Poses ? anim::TrajectoryKind::Poses
                                         : anim::TrajectoryKind::Points;
-  a.trajectory = v;
+  a.trajectory = anim::trajectory_from_tensor(v);
   a.rig_json = m.problem.rigged.rig_json;
   a.settings_json = settings_json;
   return a;

@@ -360,7 +360,7 @@ std::string make_rig_json(const AnimateOptions& o) {
 
 void write_exports(const anim::Animation& a, const fs::path& dir, const std::vector<std::string>& formats,
                    std::vector<std::string>* written) {
-  const anim::Playback pb = anim::play(a, join(dir, "anim.json"));
+  const anim::BakedAnimation pb = anim::bake(a, join(dir, "anim.json"));
   for (const auto& f : formats) {
     const anim::ExportFormat format = anim::parse_export_format(f);
     if (rig::is_bitmap_rig(pb.rigged.rig) && anim::is_vector_format(format)) {
@@ -379,7 +379,7 @@ void write_preview(const anim::Animation& a, const fs::path& dir, int64_t step) 
   fs::create_directories(dir / "previews");
   char name[64];
   std::snprintf(name, sizeof name, "step_%04lld.gif", static_cast<long long>(step));
-  anim::export_animation(anim::play(a, "preview"), join(dir / "previews", name), anim::ExportFormat::Gif,
+  anim::export_animation(anim::bake(a, "preview"), join(dir / "previews", name), anim::ExportFormat::Gif,
                          anim::ExportOptions{});
 }
 

@@ -3,11 +3,10 @@
 
 #include <ATen/ATen.h>
 
-#include <cmath>
 #include <vector>
 
 #include "aniclipart/core/error.h"
-#include "mesh_topology.h"
+#include "deform_systems.h"
 
 namespace aniclipart::deform {
 
@@ -24,59 +23,18 @@ LBSData lbs_precompute(const at::Tensor& vertices, const at::Tensor& faces, cons
   LBSData d;
   d.rest = vertices.detach().to(at::kCPU, at::kDouble).contiguous().clone();
   d.handles = handles.detach().to(at::kCPU, at::kLong).contiguous().clone();
-  ANICLIPART_CHECK(d.rest.isfinite().all().item<bool>(), "vertices contain NaN or infinity");
   const at::Tensor f = faces.detach().to(at::kCPU, at::kLong).contiguous();
-  const int64_t nv = d.rest.size(0), nk = d.handles.size(0), nf = f.size(0);
-  const MeshTopology topo = mesh_topology(f, nv);
+  const int64_t nv = d.rest.size(0), nk = d.handles.size(0);
   const auto* h = d.handles.data_ptr<int64_t>();
-  std::vector<int> is_handle(nv, -1), comp_handles(topo.num_components, 0);
-  for (int64_t c = 0; c < nk; ++c) {
-    ANICLIPART_CHECK(h[c] >= 0 && h[c] < nv, "handle ", c, " = ", h[c], " is not a vertex index");
-    ANICLIPART_CHECK(is_handle[h[c]] < 0, "handle vertex ", h[c], " appears twice");
-    is_handle[h[c]] = static_cast<int>(c);
-    ++comp_handles[topo.component[h[c]]];
-  }
-  for (int comp = 0; comp < topo.num_components; ++comp)
-    ANICLIPART_CHECK(comp_handles[comp] >= 1, "mesh component ", comp, " has no handle");
-
-  // Cotangent Laplacian (positive semi-definite form: L_ii = Σ w_ij, L_ij = −w_ij).
-  const auto* p = d.rest.data_ptr<double>();
-  const auto* fp = f.data_ptr<int64_t>();
-  std::vector<double> w_edge(topo.edges.size(), 0.0);
-  auto edge_index = [&](int64_t a, int64_t b) {
-    if (a > b) std::swap(a, b);
-    size_t lo = 0, hi = topo.edges.size();
-    while (lo < hi) {
-      const size_t mid = (lo + hi) / 2;
-      const auto& e = topo.edges[mid];
-      if (e.i < a || (e.i == a && e.j < b)) lo = mid + 1;
-      else hi = mid;
-    }
-    return lo;
-  };
-  for (int64_t t = 0; t < nf; ++t)
-    for (int k = 0; k < 3; ++k) {
-      const int64_t o = fp[3 * t + k], a = fp[3 * t + (k + 1) % 3], b = fp[3 * t + (k + 2) % 3];
-      const double ux = p[2 * a] - p[2 * o], uy = p[2 * a + 1] - p[2 * o + 1];
-      const double vx = p[2 * b] - p[2 * o], vy = p[2 * b + 1] - p[2 * o + 1];
-      const double cr = std::abs(ux * vy - uy * vx);
-      ANICLIPART_CHECK(cr > 0, "face ", t, " is degenerate (zero area)");
-      w_edge[edge_index(a, b)] += 0.5 * (ux * vx + uy * vy) / cr;  // ½ cot of the angle at o
-    }
-  double mean = 0;
-  for (double w : w_edge) mean += std::abs(w);
-  mean /= static_cast<double>(w_edge.size());
+  const HarmonicSystem sys =
+      harmonic_system(d.rest.data_ptr<double>(), nv, f.data_ptr<int64_t>(), f.size(0), h, nk);
   at::Tensor lap = at::zeros({nv, nv}, at::kDouble);
   auto* lp = lap.data_ptr<double>();
-  for (size_t k = 0; k < topo.edges.size(); ++k) {
-    const double w = std::max(w_edge[k], 1e-8 * mean);
-    const int64_t i = topo.edges[k].i, j = topo.edges[k].j;
-    lp[i * nv + i] += w, lp[j * nv + j] += w, lp[i * nv + j] -= w, lp[j * nv + i] -= w;
-  }
+  for (const MatrixEntry& e : sys.laplacian) lp[e.row * nv + e.col] += e.value;
   // Dirichlet at the handles: L_ff W_f = −L_fh I.
   std::vector<int64_t> free_idx;
   for (int64_t v = 0; v < nv; ++v)
-    if (is_handle[v] < 0) free_idx.push_back(v);
+    if (sys.handle_of_vertex[v] < 0) free_idx.push_back(v);
   d.weights = at::zeros({nv, nk}, at::kDouble);
   for (int64_t c = 0; c < nk; ++c) d.weights[h[c]][c] = 1.0;
   if (!free_idx.empty()) {

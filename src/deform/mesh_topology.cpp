@@ -9,9 +9,7 @@
 
 namespace aniclipart::deform {
 
-MeshTopology mesh_topology(const at::Tensor& faces, int64_t num_vertices) {
-  const int64_t nf = faces.size(0);
-  const auto* f = faces.data_ptr<int64_t>();
+MeshTopology mesh_topology(const int64_t* f, int64_t nf, int64_t num_vertices) {
   std::vector<std::pair<std::pair<int64_t, int64_t>, int64_t>> half;  // ((i, j), third), in face order
   half.reserve(3 * nf);
   std::vector<char> used(num_vertices, 0);

@@ -1,8 +1,6 @@
 // Internal: undirected edges of a triangle mesh with their opposite vertices, and connected
-// components. Shared by ARAP (edge neighbourhoods) and LBS (Laplacian).
+// components. Shared by ARAP (edge neighbourhoods) and LBS (Laplacian). Plain C++.
 #pragma once
-
-#include <ATen/core/Tensor.h>
 
 #include <cstdint>
 #include <vector>
@@ -20,8 +18,8 @@ struct MeshTopology {
   int num_components = 0;
 };
 
-/// faces: #F by 3 int64 CPU contiguous. Throws Error(Usage) on out-of-range or repeated indices in
-/// a face, or on a vertex in [0, num_vertices) that no face uses.
-MeshTopology mesh_topology(const at::Tensor& faces, int64_t num_vertices);
+/// faces: #F by 3 vertex indices, row-major. Throws Error(Usage) on out-of-range or repeated
+/// indices in a face, or on a vertex in [0, num_vertices) that no face uses.
+MeshTopology mesh_topology(const int64_t* faces, int64_t num_faces, int64_t num_vertices);
 
 }  // namespace aniclipart::deform

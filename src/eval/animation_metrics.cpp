@@ -3,7 +3,8 @@
 
 #include <ATen/ATen.h>
 
-#include "aniclipart/motion/loop_schedule.h"
+#include "aniclipart/anim/deformer.h"
+#include "aniclipart/motion/schedule_tensors.h"
 
 #include <limits>
 
@@ -28,7 +29,7 @@ MotionMetrics animation_motion_metrics(const anim::Playback& p) {
   m.keypoints = static_cast<int64_t>(p.rigged.rig.keypoints.size());
   switch (p.anim.kind) {
     case anim::TrajectoryKind::Bezier: {
-      at::Tensor control = p.anim.trajectory.to(at::kDouble).clone();
+      at::Tensor control = anim::trajectory_tensor(p.anim.trajectory);
       if (p.anim.pin_start) control.select(1, 0).copy_(anim::rest_keypoints(p.rigged.rig));
       m.motion_vibrancy = motion_vibrancy_bezier(control);
       break;

@@ -10,6 +10,8 @@ aniclipart_add_module(raster_core
     rasterize_cpu.cpp
     render_rgba.cpp
     filters.cpp
+    warp_texture_cpu.cpp
+    warp_texture_rgba.cpp
   PUBLIC_DEPS aniclipart::core)
 
 # The tensor side: autograd, batches of frames, the device kernels, the textured-mesh warp.
@@ -20,7 +22,6 @@ aniclipart_add_module(raster
     warp_texture_emulated.cpp
     rasterize.cpp
     rasterize_filtered.cpp
-    warp_texture_cpu.cpp
     warp_texture.cpp
   PUBLIC_DEPS aniclipart::core aniclipart::raster_core aniclipart_torch
   PCH_TORCH)

@@ -9,6 +9,7 @@
 
 #include "aniclipart/core/error.h"
 #include "aniclipart/raster/rasterize.h"  // has_cuda_kernels
+#include "aniclipart/raster/render.h"     // use_aten_threads
 #include "warp_texture_cpu.h"
 #include "warp_texture_device.h"
 
@@ -144,6 +145,7 @@ class WarpTextureFunction : public torch::autograd::Function<WarpTextureFunction
 at::Tensor warp_texture(const at::Tensor& texture, const at::Tensor& rest_vertices, const at::Tensor& faces,
                         const at::Tensor& vertices, const WarpTextureOptions& options) {
   check_inputs(texture, rest_vertices, faces, vertices, options);
+  use_aten_threads();
   // Texture points of the rest vertices (constants: no gradient flows to rest_vertices).
   const at::Tensor rest_uv = (rest_vertices.detach().to(at::kDouble) * options.texture_scale +
                               at::tensor({options.texture_offset_x, options.texture_offset_y},

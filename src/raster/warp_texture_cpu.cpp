@@ -2,11 +2,10 @@
 // warp_texture_kernel.h.
 #include "warp_texture_cpu.h"
 
-#include <ATen/Parallel.h>
-
 #include <algorithm>
 #include <vector>
 
+#include "parallel.h"
 #include "warp_texture_kernel.h"
 
 namespace aniclipart::raster {
@@ -14,6 +13,9 @@ namespace aniclipart::raster {
 namespace {
 
 constexpr int kBandRows = 16;
+// The texture gradient sums per-chunk buffers in chunk order: a fixed chunk count keeps it the
+// same on every machine, whatever its thread count.
+constexpr int64_t kTextureGradChunks = 8;
 
 int band_count(const WarpGrid& g) { return (g.height + kBandRows - 1) / kBandRows; }
 
@@ -53,7 +55,7 @@ void warp_texture_forward_cpu(const WarpGrid& g, const T* texture, const T* rest
                               const T* vertices, T* out, int32_t* ids) {
   const int bands = band_count(g);
   const int64_t pixels = static_cast<int64_t>(g.width) * g.height;
-  at::parallel_for(0, g.frames * bands, 1, [&](int64_t begin, int64_t end) {
+  parallel_for(0, g.frames * bands, 1, [&](int64_t begin, int64_t end) {
     for (int64_t task = begin; task < end; ++task) {
       const int64_t f = task / bands;
       const int r0 = static_cast<int>(task % bands) * kBandRows, r1 = std::min(r0 + kBandRows, g.height) - 1;
@@ -107,7 +109,7 @@ void warp_texture_backward_cpu(const WarpGrid& g, const T* texture, const T* res
   if (grad_vertices) {
     // One partial gradient per (frame, band), summed in band order: deterministic for any thread count.
     std::vector<T> partial(static_cast<size_t>(g.frames * bands * nv2), T(0));
-    at::parallel_for(0, g.frames * bands, 1, [&](int64_t begin, int64_t end) {
+    parallel_for(0, g.frames * bands, 1, [&](int64_t begin, int64_t end) {
       for (int64_t task = begin; task < end; ++task) {
         const int64_t f = task / bands;
         const int r0 = static_cast<int>(task % bands) * kBandRows, r1 = std::min(r0 + kBandRows, g.height) - 1;
@@ -130,7 +132,7 @@ void warp_texture_backward_cpu(const WarpGrid& g, const T* texture, const T* res
       }
     });
     const T s = static_cast<T>(g.output_scale);  // output px per canvas px
-    at::parallel_for(0, g.frames, 1, [&](int64_t begin, int64_t end) {
+    parallel_for(0, g.frames, 1, [&](int64_t begin, int64_t end) {
       for (int64_t f = begin; f < end; ++f) {
         T* dst = grad_vertices + f * nv2;
         std::fill(dst, dst + nv2, T(0));
@@ -145,9 +147,9 @@ void warp_texture_backward_cpu(const WarpGrid& g, const T* texture, const T* res
   if (grad_texture) {
     // Scatter: one texture-sized buffer per chunk of frames, summed in chunk order.
     const int64_t texels4 = static_cast<int64_t>(g.tex_width) * g.tex_height * 4;
-    const int64_t chunks = std::max<int64_t>(1, std::min<int64_t>(g.frames, at::get_num_threads()));
+    const int64_t chunks = std::max<int64_t>(1, std::min<int64_t>(g.frames, kTextureGradChunks));
     std::vector<T> partial(static_cast<size_t>(chunks * texels4), T(0));
-    at::parallel_for(0, chunks, 1, [&](int64_t begin, int64_t end) {
+    parallel_for(0, chunks, 1, [&](int64_t begin, int64_t end) {
       for (int64_t c = begin; c < end; ++c) {
         T* acc = partial.data() + c * texels4;
         warp_kernel::Taps<T> taps;

@@ -1,5 +1,6 @@
 // CPU kernels of raster::warp_texture: forward and backward side by side, parallel over
-// (frame, band of 16 output rows) with at::parallel_for. Raw pointers only; all arrays contiguous.
+// (frame, band of 16 output rows) with raster::parallel_for (LibTorch's pool under LibTorch).
+// Raw pointers only; all arrays contiguous. Part of raster_core (no LibTorch).
 #pragma once
 
 #include <cstdint>

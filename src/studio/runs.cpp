@@ -348,7 +348,7 @@ RunManager::Export RunManager::exported(const std::string& id, const std::string
   const bool fresh = is_file(out) && fs::last_write_time(out, ec) >= fs::last_write_time(anim_file, ec);
   if (!fresh) {
     fs::create_directories(dir, ec);
-    const anim::Playback pb = anim::play(anim::read_animation(anim_file), anim_file);
+    const anim::BakedAnimation pb = anim::bake(anim::read_animation(anim_file), anim_file);
     if (folder) {
       const fs::path tmp = dir / (name + ".parts");
       fs::remove_all(tmp, ec);

@@ -1,46 +1,79 @@
+// video::write_mp4: checks, the atomic write, and the encoder plugin opened on first use.
 #include "aniclipart/video/mp4.h"
 
-extern "C" {
-#include <libavcodec/avcodec.h>
-#include <libavformat/avformat.h>
-#include <libavutil/opt.h>
-#include <libavutil/rational.h>
-#include <libswscale/swscale.h>
-}
+#include <dlfcn.h>
+#include <unistd.h>
 
-#include <cmath>
-#include <cstring>
-#include <memory>
+#include <climits>
+#include <cstdlib>
+#include <mutex>
 
 #include "aniclipart/core/atomic_file.h"
 #include "aniclipart/core/error.h"
-#include "libav_handles.h"
+#include "mp4_plugin.h"
 
 namespace aniclipart::video {
 namespace {
 
-using libav::CodecFree;
-using libav::FrameFree;
-using libav::PacketFree;
-using libav::SwsFree;
-
-// Output context: closes the file (if opened) and frees the context.
-struct OutputFree {
-  void operator()(AVFormatContext* oc) const {
-    if (oc->pb) avio_closep(&oc->pb);
-    avformat_free_context(oc);
-  }
-};
-struct DictFree {
-  AVDictionary* d = nullptr;
-  ~DictFree() { av_dict_free(&d); }
-};
+using EncodeFn = decltype(&aniclipart_encode_mp4);
 
 bool known_preset(const std::string& p) {
   for (const char* k : {"ultrafast", "superfast", "veryfast", "faster", "fast", "medium", "slow", "slower", "veryslow",
                         "placebo"})
     if (p == k) return true;
   return false;
+}
+
+// Where the plugin may be: $ANICLIPART_MP4_PLUGIN alone when it is set; else beside the executable,
+// ../lib/aniclipart from it, the install prefix, the build tree.
+std::vector<std::string> plugin_candidates() {
+  std::vector<std::string> out;
+  if (const char* env = std::getenv("ANICLIPART_MP4_PLUGIN"); env && *env) return {env};
+  char self[PATH_MAX];
+  const ssize_t n = ::readlink("/proc/self/exe", self, sizeof(self) - 1);
+  if (n > 0) {
+    self[n] = 0;
+    std::string dir(self);
+    dir.resize(dir.rfind('/') + 1);
+    out.push_back(dir + detail::kMp4PluginName);
+    out.push_back(dir + "../lib/aniclipart/" + detail::kMp4PluginName);
+  }
+#ifdef ANICLIPART_MP4_PLUGIN_INSTALLED
+  out.push_back(ANICLIPART_MP4_PLUGIN_INSTALLED);
+#endif
+#ifdef ANICLIPART_MP4_PLUGIN_BUILT
+  out.push_back(ANICLIPART_MP4_PLUGIN_BUILT);
+#endif
+  return out;
+}
+
+EncodeFn load_encoder() {
+  std::string tried;
+  for (const std::string& path : plugin_candidates()) {
+    if (::access(path.c_str(), R_OK) != 0) {
+      tried += "\n  " + path + " (not there)";
+      continue;
+    }
+    void* handle = ::dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);  // kept open for the process
+    if (!handle) {
+      const char* e = ::dlerror();
+      tried += "\n  " + path + " (" + (e ? e : "cannot load") + ")";
+      continue;
+    }
+    if (auto fn = reinterpret_cast<EncodeFn>(::dlsym(handle, "aniclipart_encode_mp4"))) return fn;
+    tried += "\n  " + path + " (no aniclipart_encode_mp4)";
+  }
+  throw Error(ErrorKind::Internal, str_cat("write_mp4: cannot load the MP4 encoder ", detail::kMp4PluginName,
+                                           " (FFmpeg), which is built and installed with aniclipart; tried:", tried,
+                                           "\n  set ANICLIPART_MP4_PLUGIN to its path"));
+}
+
+EncodeFn encoder() {
+  static std::mutex m;
+  static EncodeFn fn = nullptr;
+  const std::lock_guard<std::mutex> lock(m);
+  if (!fn) fn = load_encoder();  // a failure is retried on the next call
+  return fn;
 }
 
 }  // namespace
@@ -52,117 +85,8 @@ void write_mp4(const std::string& path, const std::vector<imageio::ImageRgba8>& 
   if (!known_preset(o.preset)) throw usage_error("write_mp4: unknown x264 preset '" + o.preset + "' (ultrafast … veryslow)");
   if (o.keyframe_interval < 0)
     throw usage_error(str_cat("write_mp4: keyframe_interval must be ≥ 0, got ", o.keyframe_interval));
-  const int w = frames[0].width, h = frames[0].height;
-  const int ew = w + (w & 1), eh = h + (h & 1);  // padded to even: one column right, one row bottom
-  const AVRational rate = av_d2q(o.fps, 1000000);
-  if (rate.num <= 0 || rate.den <= 0) throw usage_error(str_cat("write_mp4: cannot represent fps ", o.fps));
-  const AVRational tb{rate.den, rate.num};
-
-  const AVCodec* codec = avcodec_find_encoder_by_name("libx264");
-  if (!codec) throw Error(ErrorKind::Internal, "write_mp4: this libavcodec has no libx264 encoder");
-  // x264 and libav print banners at "info" level; keep stderr for our own progress and errors.
-  if (av_log_get_level() == AV_LOG_INFO) av_log_set_level(AV_LOG_ERROR);
-
-  core::write_via_temp(path, [&](const std::string& tmp) {
-    AVFormatContext* raw_oc = nullptr;
-    int rc = avformat_alloc_output_context2(&raw_oc, nullptr, "mp4", tmp.c_str());
-    if (rc < 0 || !raw_oc) throw Error(ErrorKind::Internal, "write_mp4: no mp4 muxer: " + libav::error_text(rc));
-    std::unique_ptr<AVFormatContext, OutputFree> oc(raw_oc);
-    AVStream* st = avformat_new_stream(oc.get(), nullptr);
-    if (!st) throw Error(ErrorKind::Internal, "write_mp4: out of memory");
-    std::unique_ptr<AVCodecContext, CodecFree> c(avcodec_alloc_context3(codec));
-    if (!c) throw Error(ErrorKind::Internal, "write_mp4: out of memory");
-    c->width = ew;
-    c->height = eh;
-    c->pix_fmt = AV_PIX_FMT_YUV420P;
-    c->time_base = tb;
-    c->framerate = rate;
-    c->sample_aspect_ratio = AVRational{1, 1};
-    c->gop_size = o.keyframe_interval > 0 ? o.keyframe_interval : std::max(1, static_cast<int>(std::lround(2 * o.fps)));
-    c->color_range = AVCOL_RANGE_MPEG;
-    c->colorspace = AVCOL_SPC_BT709;
-    c->color_primaries = AVCOL_PRI_BT709;
-    c->color_trc = AVCOL_TRC_BT709;
-    if (oc->oformat->flags & AVFMT_GLOBALHEADER) c->flags |= AV_CODEC_FLAG_GLOBAL_HEADER;
-    DictFree copts;
-    av_dict_set(&copts.d, "preset", o.preset.c_str(), 0);
-    av_dict_set(&copts.d, "crf", std::to_string(o.crf).c_str(), 0);
-    rc = avcodec_open2(c.get(), codec, &copts.d);
-    if (rc < 0) throw Error(ErrorKind::Internal, "write_mp4: cannot open libx264: " + libav::error_text(rc));
-    rc = avcodec_parameters_from_context(st->codecpar, c.get());
-    if (rc < 0) throw Error(ErrorKind::Internal, "write_mp4: " + libav::error_text(rc));
-    st->time_base = tb;
-    st->avg_frame_rate = rate;
-    st->r_frame_rate = rate;
-
-    rc = avio_open(&oc->pb, tmp.c_str(), AVIO_FLAG_WRITE);
-    if (rc < 0) throw input_error(path, "cannot write output: " + libav::error_text(rc));
-    DictFree mopts;
-    av_dict_set(&mopts.d, "movflags", "+faststart", 0);
-    rc = avformat_write_header(oc.get(), &mopts.d);
-    if (rc < 0) throw input_error(path, "cannot write MP4 header: " + libav::error_text(rc));
-
-    std::unique_ptr<SwsContext, SwsFree> sws(sws_getContext(ew, eh, AV_PIX_FMT_RGB24, ew, eh, AV_PIX_FMT_YUV420P,
-                                                             SWS_BICUBIC | SWS_ACCURATE_RND | SWS_FULL_CHR_H_INP,
-                                                             nullptr, nullptr, nullptr));
-    if (!sws) throw Error(ErrorKind::Internal, "write_mp4: cannot create the RGB→YUV converter");
-    // Full-range RGB in, BT.709 limited-range YUV out (matching the tags above).
-    sws_setColorspaceDetails(sws.get(), sws_getCoefficients(SWS_CS_ITU709), 1, sws_getCoefficients(SWS_CS_ITU709), 0,
-                             0, 1 << 16, 1 << 16);
-
-    std::unique_ptr<AVFrame, FrameFree> frame(av_frame_alloc());
-    std::unique_ptr<AVPacket, PacketFree> pkt(av_packet_alloc());
-    if (!frame || !pkt) throw Error(ErrorKind::Internal, "write_mp4: out of memory");
-    frame->format = AV_PIX_FMT_YUV420P;
-    frame->width = ew;
-    frame->height = eh;
-    frame->color_range = AVCOL_RANGE_MPEG;
-    frame->colorspace = AVCOL_SPC_BT709;
-    rc = av_frame_get_buffer(frame.get(), 0);
-    if (rc < 0) throw Error(ErrorKind::Internal, "write_mp4: " + libav::error_text(rc));
-
-    auto drain = [&]() {
-      while (true) {
-        const int r = avcodec_receive_packet(c.get(), pkt.get());
-        if (r == AVERROR(EAGAIN) || r == AVERROR_EOF) return;
-        if (r < 0) throw Error(ErrorKind::Internal, "write_mp4: encoding failed: " + libav::error_text(r));
-        av_packet_rescale_ts(pkt.get(), c->time_base, st->time_base);
-        pkt->stream_index = st->index;
-        const int wr = av_interleaved_write_frame(oc.get(), pkt.get());
-        if (wr < 0) throw input_error(path, "cannot write output: " + libav::error_text(wr));
-      }
-    };
-
-    std::vector<uint8_t> rgb(static_cast<size_t>(ew) * eh * 3);
-    for (size_t i = 0; i < frames.size(); ++i) {
-      const std::vector<uint8_t> over = composite_over(frames[i], o.background);
-      for (int y = 0; y < eh; ++y)
-        for (int x = 0; x < ew; ++x) {
-          uint8_t* d = rgb.data() + (static_cast<size_t>(y) * ew + x) * 3;
-          if (x < w && y < h) {
-            std::memcpy(d, over.data() + (static_cast<size_t>(y) * w + x) * 3, 3);
-          } else {
-            d[0] = o.background.r, d[1] = o.background.g, d[2] = o.background.b;
-          }
-        }
-      rc = av_frame_make_writable(frame.get());
-      if (rc < 0) throw Error(ErrorKind::Internal, "write_mp4: " + libav::error_text(rc));
-      const uint8_t* src[1] = {rgb.data()};
-      const int src_stride[1] = {ew * 3};
-      sws_scale(sws.get(), src, src_stride, 0, eh, frame->data, frame->linesize);
-      frame->pts = static_cast<int64_t>(i);
-      rc = avcodec_send_frame(c.get(), frame.get());
-      if (rc < 0) throw Error(ErrorKind::Internal, "write_mp4: encoding failed: " + libav::error_text(rc));
-      drain();
-    }
-    rc = avcodec_send_frame(c.get(), nullptr);
-    if (rc < 0) throw Error(ErrorKind::Internal, "write_mp4: encoding failed: " + libav::error_text(rc));
-    drain();
-    rc = av_write_trailer(oc.get());
-    if (rc < 0) throw input_error(path, "cannot write output: " + libav::error_text(rc));
-    rc = avio_closep(&oc->pb);
-    if (rc < 0) throw input_error(path, "cannot write output: " + libav::error_text(rc));
-  });
+  const EncodeFn encode = encoder();
+  core::write_via_temp(path, [&](const std::string& tmp) { encode(path.c_str(), tmp.c_str(), &frames, &o); });
 }
 
 }  // namespace aniclipart::video

@@ -6,6 +6,8 @@
 #include <nlohmann/json.hpp>
 
 #include "aniclipart/anim/animation.h"
+#include "aniclipart/anim/animation_tensors.h"
+#include "aniclipart/anim/deformer.h"
 #include "aniclipart/core/error.h"
 #include "anim_test_support.h"
 
@@ -18,7 +20,7 @@ Animation bezier_animation() {
   a.width = r.rig.width, a.height = r.rig.height;
   a.frames = 8, a.fps = 12, a.loop_count = 1;
   const at::Tensor kp = rest_keypoints(r.rig);
-  a.trajectory = at::stack({kp, kp + 1.5, kp + at::tensor({3.0, -2.0}, at::kDouble), kp + 4.25}, 1);
+  a.trajectory = trajectory_from_tensor(at::stack({kp, kp + 1.5, kp + at::tensor({3.0, -2.0}, at::kDouble), kp + 4.25}, 1));
   a.rig_json = r.rig_json;
   a.settings_json = R"({"prompt": "a dancer", "steps": 3})";
   return a;
@@ -58,7 +60,7 @@ TEST(AnimationJson, RoundTripsEveryField) {
   EXPECT_EQ(b.deformation, DeformMethod::Lbs);
   EXPECT_EQ(b.handle_weight, 1234.5);
   EXPECT_FALSE(b.pin_start);
-  EXPECT_TRUE(at::equal(b.trajectory, a.trajectory));  // JSON keeps doubles exactly (shortest round-trip)
+  EXPECT_EQ(b.trajectory.values, a.trajectory.values);  // JSON keeps doubles exactly (shortest round-trip)
   EXPECT_EQ(nlohmann::json::parse(b.settings_json)["prompt"], "a dancer");
   EXPECT_EQ(animation_to_json(b), text);
 }
@@ -68,11 +70,12 @@ TEST(AnimationJson, TransparentBackgroundAndOtherKinds) {
   a.background.reset();
   a.kind = TrajectoryKind::Frames;
   const at::Tensor kp = rest_keypoints(testing::dancer().rig);
-  a.trajectory = kp.unsqueeze(0).repeat({a.frames, 1, 1});
+  a.trajectory = trajectory_from_tensor(kp.unsqueeze(0).repeat({a.frames, 1, 1}));
   const Animation b = animation_from_json(animation_to_json(a), "a.json");
   EXPECT_FALSE(b.background.has_value());
   EXPECT_EQ(b.kind, TrajectoryKind::Frames);
-  EXPECT_TRUE(at::equal(b.trajectory, a.trajectory));
+  EXPECT_EQ(b.trajectory.values, a.trajectory.values);
+  EXPECT_EQ(b.trajectory.shape, a.trajectory.shape);
 }
 
 TEST(AnimationJson, WriteIsAtomicAndReadable) {
@@ -83,7 +86,7 @@ TEST(AnimationJson, WriteIsAtomicAndReadable) {
   const Animation b = read_animation(path);
   EXPECT_EQ(b.frames, 8);
   Animation bad = bezier_animation();
-  bad.trajectory = bad.trajectory.narrow(0, 0, 2);  // fewer curves than keypoints
+  bad.trajectory = trajectory_from_tensor(trajectory_tensor(bad.trajectory).narrow(0, 0, 2));  // fewer curves than keypoints
   std::filesystem::remove(path);
   EXPECT_THROW(write_animation(path, bad), Error);
   EXPECT_FALSE(std::filesystem::exists(path));

@@ -2,6 +2,7 @@
 
 #include <ATen/ATen.h>
 
+#include "aniclipart/anim/deformer.h"
 #include "aniclipart/anim/playback.h"
 #include "aniclipart/core/error.h"
 #include "anim_test_support.h"
@@ -15,7 +16,7 @@ Animation still_animation(int64_t frames, int64_t loops) {
   a.width = r.rig.width, a.height = r.rig.height;
   a.frames = frames, a.loop_count = loops;
   const at::Tensor kp = rest_keypoints(r.rig);
-  a.trajectory = at::stack({kp, kp, kp, kp}, 1);
+  a.trajectory = trajectory_from_tensor(at::stack({kp, kp, kp, kp}, 1));
   a.rig_json = r.rig_json;
   return a;
 }
@@ -42,7 +43,7 @@ TEST(Playback, StillTrajectoriesReproduceTheRestScene) {
 TEST(Playback, BezierEndPoseAndPingPongSchedule) {
   Animation a = still_animation(8, 1);  // Q = 4 poses at t = 0, 1/3, 2/3, 1; frames 0 1 2 3 3 2 1 0
   const at::Tensor kp = rest_keypoints(testing::dancer().rig);
-  a.trajectory = at::stack({kp, kp + 3.0, kp + 6.0, kp + 9.0}, 1);  // straight line: position = kp + 9 t
+  a.trajectory = trajectory_from_tensor(at::stack({kp, kp + 3.0, kp + 6.0, kp + 9.0}, 1));  // straight line: position = kp + 9 t
   const Playback p = play(a);
   const at::Tensor fk = frame_keypoints(p);
   EXPECT_NEAR((fk[3] - kp).mean().item<double>(), 9.0, 1e-9);
@@ -59,7 +60,9 @@ TEST(Playback, BezierEndPoseAndPingPongSchedule) {
 
 TEST(Playback, PinnedStartIgnoresAMovedFirstControlPoint) {
   Animation a = still_animation(4, 0);
-  a.trajectory.select(1, 0).add_(5.0);
+  at::Tensor moved = trajectory_tensor(a.trajectory);
+  moved.select(1, 0).add_(5.0);
+  a.trajectory = trajectory_from_tensor(moved);
   const Playback pinned = play(a);
   EXPECT_LT((frame_keypoints(pinned)[0] - rest_keypoints(testing::dancer().rig)).abs().max().item<double>(), 1e-12);
   a.pin_start = false;
@@ -70,7 +73,7 @@ TEST(Playback, PinnedStartIgnoresAMovedFirstControlPoint) {
 TEST(Playback, RenderFramesSharesUniquePoses) {
   Animation a = still_animation(6, 1);
   const at::Tensor kp = rest_keypoints(testing::dancer().rig);
-  a.trajectory = at::stack({kp, kp + 4.0, kp - 4.0, kp + at::tensor({8.0, 0.0}, at::kDouble)}, 1);
+  a.trajectory = trajectory_from_tensor(at::stack({kp, kp + 4.0, kp - 4.0, kp + at::tensor({8.0, 0.0}, at::kDouble)}, 1));
   const Playback p = play(a);
   const auto frames = render_frames(p, 64, 64, a.background);
   ASSERT_EQ(frames.size(), 6u);
@@ -89,7 +92,7 @@ TEST(Playback, PointsKindNeedsNoMesh) {
   a.deformation = DeformMethod::None;
   a.kind = TrajectoryKind::Points;
   const at::Tensor rest = rest_scene_points(testing::dancer());
-  a.trajectory = at::stack({rest, rest + 1.0, rest + 2.0, rest + 3.0}, 0);
+  a.trajectory = trajectory_from_tensor(at::stack({rest, rest + 1.0, rest + 2.0, rest + 3.0}, 0));
   const Playback p = play(a);
   const auto scenes = frame_scenes(p);
   ASSERT_EQ(scenes.size(), 4u);
@@ -105,7 +108,7 @@ TEST(Playback, BitmapRigsRenderByTextureWarpAndRefuseVectorScenes) {
   a.frames = 4, a.loop_count = 1;
   a.background.reset();
   const at::Tensor kp = rest_keypoints(r.rig);
-  a.trajectory = at::stack({kp, kp, kp + 5.0, kp + 10.0}, 1);
+  a.trajectory = trajectory_from_tensor(at::stack({kp, kp, kp + 5.0, kp + 10.0}, 1));
   a.rig_json = r.rig_json;
   const Playback p = play(a);
   const auto frames = render_frames(p, 256, 256, std::nullopt);

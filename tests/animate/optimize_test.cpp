@@ -9,6 +9,7 @@
 #include <functional>
 #include <limits>
 
+#include "aniclipart/anim/animation_tensors.h"
 #include "aniclipart/core/error.h"
 #include "animate/animate_fixtures.h"
 
@@ -129,8 +130,8 @@ TEST(AnimationOptimizer, withoutTheMlpThePinnedStartNeverMoves) {
   AnimationOptimizer opt(p, o);
   for (int i = 0; i < 2; ++i) opt.step(image_guidance);
   const anim::Animation a = opt.animation("{}");
-  EXPECT_TRUE(a.trajectory.select(1, 0).equal(p.rest_keypoints));
-  EXPECT_FALSE(a.trajectory.select(1, 3).allclose(p.rest_keypoints, 0, 1e-3));
+  EXPECT_TRUE(anim::trajectory_tensor(a.trajectory).select(1, 0).equal(p.rest_keypoints));
+  EXPECT_FALSE(anim::trajectory_tensor(a.trajectory).select(1, 3).allclose(p.rest_keypoints, 0, 1e-3));
 }
 
 TEST(AnimationOptimizer, sameSeedIsBitIdenticalOtherSeedDiffers) {
@@ -141,12 +142,12 @@ TEST(AnimationOptimizer, sameSeedIsBitIdenticalOtherSeedDiffers) {
     a.step(image_guidance);
     b.step(image_guidance);
   }
-  EXPECT_TRUE(a.animation("{}").trajectory.equal(b.animation("{}").trajectory));
+  EXPECT_EQ(a.animation("{}").trajectory.values, b.animation("{}").trajectory.values);
   AnimateOptions o2 = o;
   o2.seed = 1001;
   AnimationOptimizer c(p, o2);
   for (int i = 0; i < 2; ++i) c.step(image_guidance);
-  EXPECT_FALSE(a.animation("{}").trajectory.equal(c.animation("{}").trajectory));
+  EXPECT_NE(a.animation("{}").trajectory.values, c.animation("{}").trajectory.values);
 }
 
 TEST(AnimationOptimizer, checkpointResumesExactly) {
@@ -165,7 +166,7 @@ TEST(AnimationOptimizer, checkpointResumesExactly) {
   second.load_checkpoint(dir);
   EXPECT_EQ(second.next_step(), 2);
   second.step(image_guidance);
-  EXPECT_TRUE(second.animation("{}").trajectory.equal(full.animation("{}").trajectory));
+  EXPECT_EQ(second.animation("{}").trajectory.values, full.animation("{}").trajectory.values);
   EXPECT_EQ(anim::animation_to_json(second.animation("{}")), anim::animation_to_json(full.animation("{}")));
 }
 

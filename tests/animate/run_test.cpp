@@ -7,6 +7,7 @@
 #include <ATen/ATen.h>
 #include <gtest/gtest.h>
 
+#include <array>
 #include <csignal>
 #include <filesystem>
 
@@ -89,7 +90,7 @@ TEST(start_run, tinyModelEndToEndAndResume) {
   const std::string final_anim = core::read_file((fs::path(full) / "anim.json").string());
   const anim::Animation a = anim::read_animation((fs::path(full) / "anim.json").string());
   EXPECT_EQ(a.kind, anim::TrajectoryKind::Bezier);
-  EXPECT_EQ(a.trajectory.sizes(), (std::vector<int64_t>{9, 4, 2}));
+  EXPECT_EQ(a.trajectory.shape, (std::array<int64_t, 3>{9, 4, 2}));
   EXPECT_EQ(a.frames, 4);
 
   // --stop-after 1, then resume with no other argument.

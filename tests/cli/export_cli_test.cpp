@@ -74,6 +74,36 @@ TEST(export_cli, bad_inputs_name_the_file_and_leave_nothing) {
     EXPECT_EQ(e.path().filename().string().find(".tmp"), std::string::npos) << e.path();
 }
 
+TEST(export_cli, runs_without_libtorch_or_the_full_binary) {
+  const fs::path d = aniclipart::test::scratch_dir("export_cli");
+  const fs::path anim = make_animation(d);
+  // With the LibTorch binary out of reach, export still works: it never hands over to it.
+  const CliRun r = aniclipart::test::run_cli("ANICLIPART_FULL=/nonexistent/aniclipart-full " + std::string(ANICLIPART_CLI),
+                                             "export " + anim.string() + " -o " + (d / "x.gif").string() + " --size 48");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_GT(fs::file_size(d / "x.gif"), 100u);
+  // The binary that runs it links neither LibTorch nor FFmpeg (the MP4 encoder is a plugin opened
+  // on first use) but does link the GIF and WebP encoders.
+  const fs::path exporter = fs::path(ANICLIPART_CLI).parent_path() / "aniclipart-export";
+  const CliRun ldd = aniclipart::test::run_cli("ldd", exporter.string());
+  ASSERT_EQ(ldd.code, 0) << ldd.err;
+  EXPECT_NE(ldd.out.find("libgif"), std::string::npos) << ldd.out;
+  EXPECT_NE(ldd.out.find("libwebp"), std::string::npos) << ldd.out;
+  for (const char* lib : {"libtorch", "libc10", "libavcodec", "libavformat"})
+    EXPECT_EQ(ldd.out.find(lib), std::string::npos) << lib << " in\n" << ldd.out;
+  // MP4 loads the plugin; a plugin that cannot be loaded is a clear error and leaves no file.
+  CliRun mp4 = run("export " + anim.string() + " -o " + (d / "x.mp4").string() + " --size 48");
+  ASSERT_EQ(mp4.code, 0) << mp4.err;
+  EXPECT_GT(fs::file_size(d / "x.mp4"), 100u);
+  mp4 = aniclipart::test::run_cli("ANICLIPART_MP4_PLUGIN=/nonexistent/libaniclipart_mp4.so " + exporter.string(),
+                                  "export " + anim.string() + " -o " + (d / "y.mp4").string());
+  EXPECT_EQ(mp4.code, 3) << mp4.err;  // an internal error: the installation is incomplete
+  EXPECT_NE(mp4.err.find("/nonexistent/libaniclipart_mp4.so"), std::string::npos) << mp4.err;
+  EXPECT_FALSE(fs::exists(d / "y.mp4"));
+  for (const auto& e : fs::directory_iterator(d))
+    EXPECT_EQ(e.path().filename().string().find("y.mp4"), std::string::npos) << e.path();
+}
+
 TEST(export_cli, eval_motion_reports_the_three_metrics) {
   const fs::path d = aniclipart::test::scratch_dir("export_cli");
   const fs::path anim = make_animation(d);

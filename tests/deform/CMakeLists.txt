@@ -5,6 +5,10 @@ if(TARGET aniclipart::motion)
   list(APPEND deform_test_sources pipeline_test.cpp)  # trajectories → ARAP → warp
   list(APPEND deform_test_deps aniclipart::motion)
 endif()
+if(TARGET aniclipart::deform_cpu)
+  list(APPEND deform_test_sources deform_cpu_test.cpp)  # the Eigen playback solvers against the tensor ones
+  list(APPEND deform_test_deps aniclipart::deform_cpu)
+endif()
 aniclipart_add_test(deform_tests SOURCES ${deform_test_sources} DEPS ${deform_test_deps})
 target_include_directories(deform_tests PRIVATE ${PROJECT_SOURCE_DIR}/src/deform)
 if(TARGET aniclipart::anim AND TARGET aniclipart::video)

@@ -6,7 +6,7 @@
 
 #include "aniclipart/deform/arap.h"
 #include "aniclipart/deform/warp.h"
-#include "aniclipart/motion/loop_schedule.h"
+#include "aniclipart/motion/schedule_tensors.h"
 #include "aniclipart/motion/trajectories.h"
 #include "mesh_fixtures.h"
 

@@ -6,6 +6,7 @@
 
 #include "aniclipart/core/error.h"
 #include "aniclipart/motion/bezier.h"
+#include "aniclipart/motion/bezier_points.h"
 
 namespace aniclipart::motion {
 namespace {
@@ -65,6 +66,23 @@ TEST(BernsteinMatrix, RejectsBadArguments) {
   EXPECT_THROW(bernstein_matrix(at::zeros({3}, at::kDouble), 0), Error);
   EXPECT_THROW(bernstein_matrix(at::zeros({3, 1}, at::kDouble), 3), Error);
   EXPECT_THROW(sample_bezier(at::zeros({3, 1, 2}, at::kDouble), at::zeros({2}, at::kDouble)), Error);
+}
+
+TEST(SampleBezierPoints, MatchesTheTensorSampling) {
+  for (const int64_t order : {1, 3, 5}) {
+    const at::Tensor cp = at::randn({7, order + 1, 2}, at::kDouble) * 50;
+    const at::Tensor t = at::linspace(0, 1, 9, at::kDouble);
+    const at::Tensor expected = sample_bezier(cp, t);  // [9, 7, 2]
+    const std::vector<double> control(cp.data_ptr<double>(), cp.data_ptr<double>() + cp.numel());
+    const std::vector<double> times(t.data_ptr<double>(), t.data_ptr<double>() + t.numel());
+    const std::vector<double> got = sample_bezier_points(control, 7, order, times);
+    ASSERT_EQ(static_cast<int64_t>(got.size()), expected.numel());
+    const double* e = expected.contiguous().data_ptr<double>();
+    for (size_t i = 0; i < got.size(); ++i) EXPECT_NEAR(got[i], e[i], 1e-10) << "order " << order << " value " << i;
+    EXPECT_EQ(got[0], control[0]);  // t = 0 is the first control point exactly
+  }
+  EXPECT_THROW(sample_bezier_points({0, 0, 1, 1}, 1, 0, {0.5}), Error);
+  EXPECT_THROW(sample_bezier_points({0, 0, 1}, 1, 1, {0.5}), Error);
 }
 
 }  // namespace

@@ -5,7 +5,7 @@
 #include <vector>
 
 #include "aniclipart/core/error.h"
-#include "aniclipart/motion/loop_schedule.h"
+#include "aniclipart/motion/schedule_tensors.h"
 
 namespace aniclipart::motion {
 namespace {

@@ -2,19 +2,36 @@
 // needed to play an animation back without a model — the rig (embedded rig.json document), the
 // trajectories (Bézier control points, or per-pose / per-frame keypoints, or per-pose path points for
 // the deformation-free baseline), frame count, fps, loop schedule, canvas, background, and the
-// settings that produced it. Canvas pixels, x right, y down.
+// settings that produced it. Canvas pixels, x right, y down. Plain C++ (no LibTorch).
 #pragma once
 
-#include <ATen/core/Tensor.h>
-
+#include <array>
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <vector>
 
-#include "aniclipart/anim/deformer.h"
 #include "aniclipart/svg/scene.h"
 
 namespace aniclipart::anim {
+
+/// How the rig's mesh follows the keypoints: ARAP, the LBS baseline, or none (path points stored).
+enum class DeformMethod { Arap, Lbs, None };
+
+/// "arap", "lbs", "none" ↔ DeformMethod. parse throws usage_error naming `what` for other names.
+DeformMethod parse_deform_method(const std::string& name, const std::string& what = "deformation");
+std::string deform_method_name(DeformMethod method);
+
+/// A float64 array of rank 3, row-major: the trajectories as stored (anim/animation_tensors.h
+/// converts to and from tensors).
+struct Trajectory {
+  std::array<int64_t, 3> shape{0, 0, 0};
+  std::vector<double> values;  ///< shape[0] · shape[1] · shape[2] values
+  bool empty() const { return values.empty(); }
+  int64_t size(int dim) const { return shape.at(static_cast<size_t>(dim)); }
+  /// The value at (i, j, k) (unchecked).
+  double at(int64_t i, int64_t j, int64_t k) const { return values[static_cast<size_t>((i * shape[1] + j) * shape[2] + k)]; }
+};
 
 /// What `Animation::trajectory` holds.
 enum class TrajectoryKind {
@@ -35,7 +52,7 @@ struct Animation {
   DeformMethod deformation = DeformMethod::Arap;
   double handle_weight = 3000;               ///< ARAP soft handle weight
   TrajectoryKind kind = TrajectoryKind::Bezier;
-  at::Tensor trajectory;                     ///< float64 CPU, shape per `kind`
+  Trajectory trajectory;                     ///< shape per `kind`
   bool pin_start = true;                     ///< Bezier: the curves start at the rest keypoints
   std::string rig_json;                      ///< the embedded rig document (format "aniclipart-rig")
   std::string settings_json = "{}";          ///< a JSON object: the settings that produced the animation

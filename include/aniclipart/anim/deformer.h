@@ -9,18 +9,13 @@
 #include <string>
 #include <vector>
 
+#include "aniclipart/anim/animation.h"
 #include "aniclipart/anim/rigged.h"
 #include "aniclipart/deform/arap.h"
 #include "aniclipart/deform/lbs.h"
 #include "aniclipart/deform/warp.h"
 
 namespace aniclipart::anim {
-
-enum class DeformMethod { Arap, Lbs, None };
-
-/// "arap", "lbs", "none" ↔ DeformMethod. parse throws usage_error naming `what` for other names.
-DeformMethod parse_deform_method(const std::string& name, const std::string& what = "deformation");
-std::string deform_method_name(DeformMethod method);
 
 struct Deformer {
   DeformMethod method = DeformMethod::Arap;

@@ -1,12 +1,13 @@
 // Exporting a played-back animation to any output format: raster (GIF, MP4, WebP, PNG frames,
 // sprite sheet) and editable vector (animated SVG, per-frame SVGs, Lottie, dotLottie, HTML preview).
+// Plain C++ (no LibTorch).
 #pragma once
 
 #include <optional>
 #include <string>
 #include <vector>
 
-#include "aniclipart/anim/playback.h"
+#include "aniclipart/anim/baked.h"
 
 namespace aniclipart::anim {
 
@@ -40,10 +41,10 @@ struct ExportOptions {
   bool overlay = true;                    ///< HTML: include the rig overlay (mesh, keypoints, bones, trajectories)
 };
 
-/// Writes `playback` to `path` in `format` (atomically: a failure or Ctrl-C leaves no partial
+/// Writes the baked animation (or a Playback) to `path` in `format` (atomically: a failure or Ctrl-C leaves no partial
 /// file). Returns the paths written (one, or one per frame for PNG / SVG frame sequences).
 /// Throws usage_error for bad options, input_error(path, …) when the path cannot be written.
-std::vector<std::string> export_animation(const Playback& playback, const std::string& path, ExportFormat format,
+std::vector<std::string> export_animation(const BakedAnimation& playback, const std::string& path, ExportFormat format,
                                           const ExportOptions& options = {});
 
 }  // namespace aniclipart::anim

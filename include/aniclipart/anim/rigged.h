@@ -1,11 +1,12 @@
 // A rigged clipart: the rig (rig.json) together with the scene whose paths it deforms. The "bound
 // scene" is the rig's scene (paints, z-order from "scene_svg") with the rig's bound contours as its
 // path points, so its points are exactly the points the rig binds. Canvas pixels, x right, y down.
+// Plain C++ (no LibTorch).
 #pragma once
 
-#include <ATen/core/Tensor.h>
-
+#include <cstdint>
 #include <string>
+#include <vector>
 
 #include "aniclipart/rig/rig.h"
 #include "aniclipart/svg/scene.h"
@@ -18,8 +19,8 @@ struct RiggedClipart {
   std::string scene_svg;    ///< the normalized scene the rig was made from (paints, z-order)
   svg::Scene scene;         ///< the bound scene: scene_svg's paths with the rig's bound contours
   /// scene_order[i] = index into the rig's binding order (rig.contours flattened) of the i-th point of
-  /// `scene` in scene order (paths, contours, points). #P int64.
-  at::Tensor scene_order;
+  /// `scene` in scene order (paths, contours, points). #P entries (none for a bitmap rig).
+  std::vector<int64_t> scene_order;
 };
 
 /// Parses a rig.json document (rig::rig_from_json) and builds its bound scene from "scene_svg".

@@ -5,12 +5,10 @@
 
 #include <vector>
 
+#include "aniclipart/deform/scene_points.h"
 #include "aniclipart/svg/scene.h"
 
 namespace aniclipart::deform {
-
-/// Number of path points of the scene in binding order (all points of all contours of all paths).
-int64_t scene_point_count(const svg::Scene& scene);
 
 /// For each frame f, a copy of `scene` whose path points are points[f] (in scene order: paths,
 /// contours, points), canvas pixels. Gradient paints move with their path: each gradient's

@@ -1,9 +1,8 @@
 // Looping: which of the Q unique poses each of the N video frames shows (AniClipart's ping-pong
 // `loop_num`), with the official code's behaviour documented and its loop-count bug fixed
-// (docs/deformation.md, "Looping").
+// (docs/deformation.md, "Looping"). Plain C++ (no LibTorch); the tensor helpers are in
+// motion/schedule_tensors.h.
 #pragma once
-
-#include <ATen/core/Tensor.h>
 
 #include <cstdint>
 #include <vector>
@@ -31,13 +30,5 @@ LoopSchedule loop_schedule(int64_t num_frames, int64_t loop_count);
 /// ping-pong; L >= 2 always exactly two ping-pongs of Q = floor(N / 2L) poses, i.e. 4Q frames,
 /// which differs from N when L >= 3 or 2L does not divide N (the official bug).
 std::vector<int64_t> official_loop_frames(int64_t num_frames, int64_t loop_count);
-
-/// Sample times of the schedule as a #Q tensor with `options` (dtype, device).
-at::Tensor pose_times_tensor(const LoopSchedule& schedule, const at::TensorOptions& options);
-
-/// Expands per-pose values (#Q by …, e.g. keypoints [Q, K, 2] or frames [Q, H, W, 4]) to the #N
-/// frames of the schedule (index_select along dim 0: repeated frames share the pose's graph, so
-/// their gradients add up).
-at::Tensor expand_to_frames(const at::Tensor& per_pose, const LoopSchedule& schedule);
 
 }  // namespace aniclipart::motion

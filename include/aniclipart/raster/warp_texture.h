@@ -7,16 +7,9 @@
 
 #include <ATen/core/Tensor.h>
 
-namespace aniclipart::raster {
+#include "aniclipart/raster/warp_texture_options.h"
 
-/// How the mesh's canvas maps onto the output grid and onto the texture.
-struct WarpTextureOptions {
-  int width = 0, height = 0;     ///< output size in pixels (1..16384 each)
-  double output_scale = 1;       ///< output pixels per canvas pixel
-  double texture_scale = 1;      ///< texture pixels per canvas pixel
-  double texture_offset_x = 0;   ///< texture pixel coordinates of the canvas origin:
-  double texture_offset_y = 0;   ///< texture point = canvas point · texture_scale + offset
-};
+namespace aniclipart::raster {
 
 /// Warps `texture` through the mesh for F frames.
 ///  texture:       [H_t, W_t, 4] premultiplied RGBA, float32 or float64 (the dtype of `vertices`), CPU;
