@@ -10,6 +10,9 @@ foreach(b svg raster models rig deform guidance export animate studio)
       endif()
     endforeach()
     target_include_directories(bench_${b} PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+    if(b STREQUAL "deform" AND TARGET aniclipart_deform_cpu)
+      target_link_libraries(bench_deform PRIVATE aniclipart_deform_cpu)  # the playback solver beside the tensor one
+    endif()
     target_compile_definitions(bench_${b} PRIVATE ANICLIPART_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                                   ANICLIPART_SHARED_DIR="${ANICLIPART_SHARED_DIR}")
   endif()

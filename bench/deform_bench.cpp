@@ -11,6 +11,7 @@
 #include <cmath>
 
 #include "aniclipart/deform/arap.h"
+#include "aniclipart/deform/deform_cpu.h"
 #include "aniclipart/deform/lbs.h"
 #include "deform/mesh_fixtures.h"
 
@@ -87,8 +88,56 @@ void BM_LbsForward(benchmark::State& state) {
   }
 }
 
+// The playback solver (deform_cpu.h, Eigen, what export uses): the same meshes.
+struct PlainMesh {
+  std::vector<aniclipart::svg::Vec2> vertices;
+  std::vector<std::array<int, 3>> faces;
+  std::vector<int64_t> handles;
+};
+
+PlainMesh plain(const aniclipart::test::TestMesh& m) {
+  PlainMesh p;
+  const at::Tensor v = m.vertices.contiguous(), f = m.faces.contiguous(), h = m.handles.contiguous();
+  for (int64_t i = 0; i < v.size(0); ++i) p.vertices.push_back({v[i][0].item<double>(), v[i][1].item<double>()});
+  for (int64_t t = 0; t < f.size(0); ++t)
+    p.faces.push_back({static_cast<int>(f[t][0].item<int64_t>()), static_cast<int>(f[t][1].item<int64_t>()),
+                       static_cast<int>(f[t][2].item<int64_t>())});
+  p.handles.assign(h.data_ptr<int64_t>(), h.data_ptr<int64_t>() + h.numel());
+  return p;
+}
+
+std::vector<std::vector<aniclipart::svg::Vec2>> plain_targets(const at::Tensor& q) {  // [Fr, K, 2]
+  std::vector<std::vector<aniclipart::svg::Vec2>> out(static_cast<size_t>(q.size(0)));
+  for (int64_t f = 0; f < q.size(0); ++f)
+    for (int64_t k = 0; k < q.size(1); ++k) out[f].push_back({q[f][k][0].item<double>(), q[f][k][1].item<double>()});
+  return out;
+}
+
+void BM_ArapCpuPrecompute(benchmark::State& state) {
+  const PlainMesh p = plain(mesh(static_cast<int>(state.range(0))));
+  for (auto _ : state) {
+    aniclipart::deform::ArapCpu a(p.vertices, p.faces, p.handles, 3000.0);
+    benchmark::DoNotOptimize(&a);
+  }
+  state.counters["V"] = static_cast<double>(p.vertices.size());
+}
+
+void BM_ArapCpuForward(benchmark::State& state) {
+  const auto& m = mesh(static_cast<int>(state.range(0)));
+  const PlainMesh p = plain(m);
+  const aniclipart::deform::ArapCpu a(p.vertices, p.faces, p.handles, 3000.0);
+  const auto q = plain_targets(targets_for(m, state.range(1)));
+  for (auto _ : state)
+    for (const auto& t : q) {
+      auto v = a.solve(t);
+      benchmark::DoNotOptimize(v.data());
+    }
+}
+
 }  // namespace
 
+BENCHMARK(BM_ArapCpuPrecompute)->ArgNames({"mesh"})->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ArapCpuForward)->ArgNames({"mesh", "frames"})->Args({0, 24})->Args({1, 24})->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ArapForwardBackward)
     ->ArgNames({"mesh", "frames", "threads"})
     ->Args({0, 24, 1})->Args({0, 6, 1})->Args({1, 24, 1})->Args({1, 6, 1})

@@ -44,6 +44,7 @@ PY
 "$bin" pose "$tmp/rig.json" --poses "$tmp/poses.json" --anim "$tmp/anim.json" >/dev/null 2>&1
 row "aniclipart export (animated SVG)" "'$bin' export '$tmp/anim.json' -o '$tmp/e.svg'"
 row "aniclipart export (GIF, 24 frames)" "'$bin' export '$tmp/anim.json' -o '$tmp/e.gif'"
+row "aniclipart export (MP4, 24 frames)" "'$bin' export '$tmp/anim.json' -o '$tmp/e.mp4'"
 full=$(dirname "$bin")/aniclipart-full
 if [ -x "$full" ]; then
   row "aniclipart-full --version (LibTorch loaded)" "'$full' --version"
