@@ -25,12 +25,7 @@ namespace {
 
 void check_inputs(const at::Tensor& texture, const at::Tensor& rest, const at::Tensor& faces, const at::Tensor& vertices,
                   const WarpTextureOptions& o) {
-  ANICLIPART_CHECK(o.width > 0 && o.height > 0 && o.width <= 16384 && o.height <= 16384,
-                   "output size must be in 1..16384 per side, got ", o.width, "x", o.height);
-  ANICLIPART_CHECK(std::isfinite(o.output_scale) && o.output_scale > 0, "output_scale must be positive");
-  ANICLIPART_CHECK(std::isfinite(o.texture_scale) && o.texture_scale > 0, "texture_scale must be positive");
-  ANICLIPART_CHECK(std::isfinite(o.texture_offset_x) && std::isfinite(o.texture_offset_y),
-                   "texture offset must be finite");
+  check_warp_options(o);
   ANICLIPART_CHECK(texture.defined() && texture.dim() == 3 && texture.size(2) == 4 && texture.size(0) > 0 &&
                        texture.size(1) > 0 && texture.size(0) <= (1 << 15) && texture.size(1) <= (1 << 15),
                    "texture must have shape [H_t, W_t, 4] with 1..32768 per side, got ",

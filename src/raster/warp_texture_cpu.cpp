@@ -3,8 +3,10 @@
 #include "warp_texture_cpu.h"
 
 #include <algorithm>
+#include <cmath>
 #include <vector>
 
+#include "aniclipart/core/error.h"
 #include "parallel.h"
 #include "warp_texture_kernel.h"
 
@@ -49,6 +51,15 @@ bool band_triangle(const WarpGrid& g, const T* rest_uv, const int64_t* faces, co
 }
 
 }  // namespace
+
+void check_warp_options(const WarpTextureOptions& o) {
+  ANICLIPART_CHECK(o.width > 0 && o.height > 0 && o.width <= 16384 && o.height <= 16384,
+                   "output size must be in 1..16384 per side, got ", o.width, "x", o.height);
+  ANICLIPART_CHECK(std::isfinite(o.output_scale) && o.output_scale > 0, "output_scale must be positive");
+  ANICLIPART_CHECK(std::isfinite(o.texture_scale) && o.texture_scale > 0, "texture_scale must be positive");
+  ANICLIPART_CHECK(std::isfinite(o.texture_offset_x) && std::isfinite(o.texture_offset_y),
+                   "texture offset must be finite");
+}
 
 template <typename T>
 void warp_texture_forward_cpu(const WarpGrid& g, const T* texture, const T* rest_uv, const int64_t* faces,

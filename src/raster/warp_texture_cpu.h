@@ -5,7 +5,13 @@
 
 #include <cstdint>
 
+#include "aniclipart/raster/warp_texture_options.h"
+
 namespace aniclipart::raster {
+
+/// Throws aniclipart::Error(Usage) unless the output size is 1..16384 per side, the scales are
+/// positive and the texture offset finite (shared by warp_texture and warp_texture_frames).
+void check_warp_options(const WarpTextureOptions& options);
 
 /// Sizes shared by the forward and backward kernels.
 struct WarpGrid {

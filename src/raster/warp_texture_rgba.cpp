@@ -26,12 +26,7 @@ std::vector<RgbaImage> warp_texture_frames(const RgbaImage& texture, const std::
                                            const std::vector<int64_t>& faces,
                                            const std::vector<std::vector<double>>& frame_vertices,
                                            const WarpTextureOptions& o) {
-  ANICLIPART_CHECK(o.width > 0 && o.height > 0 && o.width <= 16384 && o.height <= 16384,
-                   "output size must be in 1..16384 per side, got ", o.width, "x", o.height);
-  ANICLIPART_CHECK(std::isfinite(o.output_scale) && o.output_scale > 0, "output_scale must be positive");
-  ANICLIPART_CHECK(std::isfinite(o.texture_scale) && o.texture_scale > 0, "texture_scale must be positive");
-  ANICLIPART_CHECK(std::isfinite(o.texture_offset_x) && std::isfinite(o.texture_offset_y),
-                   "texture offset must be finite");
+  check_warp_options(o);
   ANICLIPART_CHECK(texture.width > 0 && texture.height > 0 && texture.width <= (1 << 15) &&
                        texture.height <= (1 << 15) &&
                        texture.pixels.size() == static_cast<size_t>(texture.width) * texture.height * 4,

@@ -4,11 +4,8 @@
 #include "mp4_plugin.h"
 
 extern "C" {
-#include <libavcodec/avcodec.h>
-#include <libavformat/avformat.h>
 #include <libavutil/opt.h>
 #include <libavutil/rational.h>
-#include <libswscale/swscale.h>
 }
 
 #include <cmath>

@@ -10,8 +10,8 @@
 #include "aniclipart/anim/deformer.h"
 #include "aniclipart/core/error.h"
 #include "aniclipart/motion/bezier.h"
-#include "aniclipart/rig/bitmap.h"
 #include "aniclipart/raster/render.h"
+#include "aniclipart/rig/bitmap.h"
 #include "anim_test_support.h"
 
 namespace aniclipart::anim {
