@@ -25,3 +25,13 @@ if(TARGET aniclipart_svg AND TARGET aniclipart_raster_core AND EXISTS ${CMAKE_CU
   aniclipart_add_fuzzer(svg_parser_fuzz aniclipart_svg)
   target_link_libraries(svg_parser_fuzz PRIVATE aniclipart_raster_core)
 endif()
+
+# anim.json and baking (anim_core: the parser, the Eigen deformers, the plain renderer, bitmap warp).
+if(TARGET aniclipart_anim_core AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/animation_fuzz.cpp)
+  foreach(lib aniclipart_anim_core aniclipart_deform_core aniclipart_deform_cpu aniclipart_motion_core)
+    if(TARGET ${lib})
+      target_compile_options(${lib} PRIVATE -fsanitize=fuzzer-no-link,address,undefined)
+    endif()
+  endforeach()
+  aniclipart_add_fuzzer(animation_fuzz aniclipart_anim_core)
+endif()
