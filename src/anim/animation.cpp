@@ -21,6 +21,8 @@ using json = nlohmann::json;
 
 constexpr const char* kFormat = "aniclipart-animation";
 constexpr int kVersion = 1;
+// Playback renders and holds every frame: 10,000 frames is 7 minutes at 24 fps (and 2.6 GB at 256²).
+constexpr int64_t kMaxFrames = 10000;
 
 // A trajectory as three levels of nested JSON arrays.
 json trajectory_to_json(const Trajectory& t) {
@@ -126,7 +128,8 @@ std::string trajectory_kind_name(TrajectoryKind kind) {
 
 void validate_animation(const Animation& a, const std::string& file) {
   if (!(a.width > 0) || !(a.height > 0)) throw input_error(file, "canvas size must be positive");
-  if (a.frames < 1) throw input_error(file, "frames must be at least 1");
+  if (a.frames < 1 || a.frames > kMaxFrames)
+    throw input_error(file, str_cat("frames must be between 1 and ", kMaxFrames, ", got ", a.frames));
   if (!(a.fps > 0) || !std::isfinite(a.fps)) throw input_error(file, "fps must be a positive number");
   if (!(a.handle_weight > 0)) throw input_error(file, "deformation.handle_weight must be positive");
   if (a.trajectory.empty() || a.trajectory.values.size() != static_cast<size_t>(a.trajectory.size(0) * a.trajectory.size(1) * a.trajectory.size(2)))

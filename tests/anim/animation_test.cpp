@@ -106,6 +106,9 @@ TEST(AnimationJson, MalformedFilesNameTheProblem) {
   EXPECT_NE(mutate([](nlohmann::json& j) { j["version"] = 99; }).find("version"), std::string::npos);
   EXPECT_NE(mutate([](nlohmann::json& j) { j.erase("fps"); }).find("fps"), std::string::npos);
   EXPECT_NE(mutate([](nlohmann::json& j) { j["fps"] = -1; }).find("fps"), std::string::npos);
+  // A frame count that playback could not hold is refused up front (not an allocation failure).
+  EXPECT_NE(mutate([](nlohmann::json& j) { j["frames"] = 1000000000; }).find("frames must be between 1 and 10000"),
+            std::string::npos);
   EXPECT_NE(mutate([](nlohmann::json& j) { j["background"] = "nocolour"; }).find("background"), std::string::npos);
   EXPECT_NE(mutate([](nlohmann::json& j) { j["deformation"]["method"] = "rigid"; }).find("deformation"), std::string::npos);
   EXPECT_NE(mutate([](nlohmann::json& j) { j["trajectories"]["kind"] = "spline"; }).find("kind"), std::string::npos);
