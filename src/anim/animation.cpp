@@ -127,11 +127,13 @@ std::string trajectory_kind_name(TrajectoryKind kind) {
 }
 
 void validate_animation(const Animation& a, const std::string& file) {
-  if (!(a.width > 0) || !(a.height > 0)) throw input_error(file, "canvas size must be positive");
+  if (!(a.width > 0) || !(a.height > 0) || !std::isfinite(a.width) || !std::isfinite(a.height))
+    throw input_error(file, "canvas size must be positive and finite");
   if (a.frames < 1 || a.frames > kMaxFrames)
     throw input_error(file, str_cat("frames must be between 1 and ", kMaxFrames, ", got ", a.frames));
   if (!(a.fps > 0) || !std::isfinite(a.fps)) throw input_error(file, "fps must be a positive number");
-  if (!(a.handle_weight > 0)) throw input_error(file, "deformation.handle_weight must be positive");
+  if (!(a.handle_weight > 0) || !std::isfinite(a.handle_weight))
+    throw input_error(file, "deformation.handle_weight must be positive and finite");
   if (a.trajectory.empty() || a.trajectory.values.size() != static_cast<size_t>(a.trajectory.size(0) * a.trajectory.size(1) * a.trajectory.size(2)))
     throw input_error(file, "the animation has no trajectories (or their values do not fill their shape)");
   if (a.kind != TrajectoryKind::Frames) {

@@ -4,6 +4,7 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <climits>
 #include <cmath>
 #include <cstdint>
 
@@ -34,6 +35,22 @@ std::vector<svg::Vec2> points_from(const json& a, const char* what, const std::s
   return out;
 }
 
+// An integer that fits an int (a float, a huge integer or another type is refused, naming `what`).
+int int_from(const json& v, const char* what, const std::string& file) {
+  const bool fits = v.is_number_unsigned() ? v.get<uint64_t>() <= static_cast<uint64_t>(INT_MAX)
+                    : v.is_number_integer() && v.get<int64_t>() >= INT_MIN && v.get<int64_t>() <= INT_MAX;
+  if (!fits)
+    throw input_error(file, str_cat("\"", what, "\" must hold integers, got ", v.dump()));
+  return static_cast<int>(v.get<int64_t>());
+}
+
+std::vector<int> int_list(const json& a, const char* what, const std::string& file) {
+  if (!a.is_array()) throw input_error(file, str_cat("\"", what, "\" must be an array of integers"));
+  std::vector<int> out;
+  for (const auto& v : a) out.push_back(int_from(v, what, file));
+  return out;
+}
+
 template <size_t N>
 std::vector<std::array<int, N>> ints_from(const json& a, const char* what, const std::string& file) {
   if (!a.is_array()) throw input_error(file, str_cat("\"", what, "\" must be an array"));
@@ -41,10 +58,7 @@ std::vector<std::array<int, N>> ints_from(const json& a, const char* what, const
   for (const auto& r : a) {
     if (!r.is_array() || r.size() != N) throw input_error(file, str_cat("\"", what, "\" holds ", r.dump()));
     std::array<int, N> v{};
-    for (size_t i = 0; i < N; ++i) {
-      if (!r[i].is_number_integer()) throw input_error(file, str_cat("\"", what, "\" holds ", r.dump()));
-      v[i] = r[i].get<int>();
-    }
+    for (size_t i = 0; i < N; ++i) v[i] = int_from(r[i], what, file);
     out.push_back(v);
   }
   return out;
@@ -170,6 +184,7 @@ Rig rig_from_json(const std::string& text, const std::string& file) {
     if (!canvas.is_array() || canvas.size() != 2) throw input_error(file, "\"canvas\" must be [W, H]");
     r.width = canvas[0].get<double>();
     r.height = canvas[1].get<double>();
+    if (!(r.width > 0) || !(r.height > 0)) throw input_error(file, "\"canvas\" must be a positive [W, H]");
     r.keypoints = points_from(need(j, "keypoints", file), "keypoints", file);
     r.bones = ints_from<2>(need(j, "bones", file), "bones", file);
     r.max_area = need(j, "max_area", file).get<double>();
@@ -186,9 +201,9 @@ Rig rig_from_json(const std::string& text, const std::string& file) {
     for (const auto& l : need(j, "layers", file)) {
       RigLayer layer;
       layer.name = l.value("name", std::string());
-      layer.paths = need(l, "paths", file).get<std::vector<int>>();
-      layer.keypoint_indices = need(l, "keypoint_indices", file).get<std::vector<int>>();
-      layer.keypoint_vertices = need(l, "keypoint_vertices", file).get<std::vector<int>>();
+      layer.paths = int_list(need(l, "paths", file), "paths", file);
+      layer.keypoint_indices = int_list(need(l, "keypoint_indices", file), "keypoint_indices", file);
+      layer.keypoint_vertices = int_list(need(l, "keypoint_vertices", file), "keypoint_vertices", file);
       const json& m = need(l, "mesh", file);
       layer.mesh.vertices = points_from(need(m, "vertices", file), "vertices", file);
       layer.mesh.triangles = ints_from<3>(need(m, "triangles", file), "triangles", file);
@@ -200,13 +215,13 @@ Rig rig_from_json(const std::string& text, const std::string& file) {
         sc.closed = c.value("closed", false);
         sc.points = points_from(need(c, "points", file), "points", file);
         r.contours.push_back(std::move(sc));
-        r.contour_path.push_back(c.value("path", 0));
+        r.contour_path.push_back(c.contains("path") ? int_from(c["path"], "path", file) : 0);
       }
     for (const auto& b : need(j, "bindings", file)) {
       if (!b.is_array() || b.size() != 5) throw input_error(file, str_cat("binding ", b.dump(), " is not [layer, triangle, b0, b1, b2]"));
       PointBinding pb;
-      pb.layer = b[0].get<int>();
-      pb.triangle = b[1].get<int>();
+      pb.layer = int_from(b[0], "bindings", file);
+      pb.triangle = int_from(b[1], "bindings", file);
       pb.weights = {b[2].get<double>(), b[3].get<double>(), b[4].get<double>()};
       r.bindings.push_back(pb);
     }
@@ -225,7 +240,8 @@ Rig rig_from_json(const std::string& text, const std::string& file) {
         r.bitmap.image = imageio::decode_png(base64_decode(need(src, "png_base64", file).get<std::string>(), file),
                                              file + " (source.png_base64)");
         if (src.contains("width") && src.contains("height") &&
-            (src["width"].get<int>() != r.bitmap.image.width || src["height"].get<int>() != r.bitmap.image.height))
+            (int_from(src["width"], "width", file) != r.bitmap.image.width ||
+             int_from(src["height"], "height", file) != r.bitmap.image.height))
           throw input_error(file, "\"source\" width/height do not match its PNG");
         if (!(r.bitmap.texture_scale > 0) || !std::isfinite(r.bitmap.texture_scale) ||
             !std::isfinite(r.bitmap.texture_offset_x) || !std::isfinite(r.bitmap.texture_offset_y))

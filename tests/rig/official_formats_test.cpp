@@ -131,5 +131,31 @@ TEST(RigJson, RoundTripKeepsEveryField) {
   EXPECT_THROW(rig_from_json("{\"canvas\": [256, 256]}"), Error);
 }
 
+// Indices that are floats or do not fit an int and a degenerate canvas are bad input naming the
+// field (the fuzzer found a float index converted to int: undefined behaviour). JSON itself cannot
+// carry an infinity (nlohmann refuses 1e400 as a number overflow).
+TEST(RigJson, RefusesIndicesThatAreNotIntsAndNonFiniteNumbers) {
+  const Example e = load("dog");
+  const std::string good = rig_to_json(rig_scene(e.scene, RigOptions{}, &e.kp), "<svg/>");
+  auto expect_bad = [&](const std::string& from, const std::string& to, const std::string& field) {
+    std::string text = good;
+    const size_t at = text.find(from);
+    ASSERT_NE(at, std::string::npos) << from;
+    text.replace(at, from.size(), to);
+    try {
+      rig_from_json(text, "rig.json");
+      ADD_FAILURE() << "accepted " << to;
+    } catch (const Error& err) {
+      EXPECT_EQ(err.kind(), ErrorKind::BadInput) << err.what();
+      EXPECT_NE(std::string(err.what()).find(field), std::string::npos) << err.what();
+    }
+  };
+  expect_bad("\"bindings\":[[0,", "\"bindings\":[[4.1e116,", "bindings");
+  expect_bad("\"bindings\":[[0,", "\"bindings\":[[3000000000,", "bindings");
+  expect_bad("\"keypoint_vertices\":[", "\"keypoint_vertices\":[1.5,", "keypoint_vertices");
+  expect_bad("\"canvas\":[256", "\"canvas\":[-256", "canvas");
+  expect_bad("\"keypoints\":[[", "\"keypoints\":[[\"x\",0],[", "keypoints");
+}
+
 }  // namespace
 }  // namespace aniclipart::rig
