@@ -134,7 +134,7 @@ TEST(RigJson, RoundTripKeepsEveryField) {
 // Indices that are floats or do not fit an int and a degenerate canvas are bad input naming the
 // field (the fuzzer found a float index converted to int: undefined behaviour). JSON itself cannot
 // carry an infinity (nlohmann refuses 1e400 as a number overflow).
-TEST(RigJson, RefusesIndicesThatAreNotIntsAndNonFiniteNumbers) {
+TEST(RigJson, RefusesIndicesThatAreNotIntsAndABadCanvas) {
   const Example e = load("dog");
   const std::string good = rig_to_json(rig_scene(e.scene, RigOptions{}, &e.kp), "<svg/>");
   auto expect_bad = [&](const std::string& from, const std::string& to, const std::string& field) {
