@@ -28,30 +28,21 @@ std::vector<PointList> trajectory_rows(const Trajectory& t) {
 struct LayerSolver {
   std::optional<deform::ArapCpu> arap;
   std::optional<deform::LbsCpu> lbs;
-  std::vector<int> keypoints;
+  std::vector<int64_t> keypoints;
   PointList solve(const PointList& targets) const { return arap ? arap->solve(targets) : lbs->solve(targets); }
 };
 
 LayerSolver layer_solver(const rig::Rig& r, size_t l, DeformMethod method, double handle_weight,
                          const std::string& file) {
   const rig::RigLayer& layer = r.layers[l];
-  if (layer.keypoint_indices.size() != layer.keypoint_vertices.size())
-    throw input_error(file, str_cat("layer ", l, ": keypoint_indices and keypoint_vertices differ in length"));
+  const LayerHandles handles = layer_handles(r, l, file);
   LayerSolver s;
-  std::vector<int64_t> handles;
-  for (size_t i = 0; i < layer.keypoint_indices.size(); ++i) {
-    const int k = layer.keypoint_indices[i], v = layer.keypoint_vertices[i];
-    if (k < 0 || k >= static_cast<int>(r.keypoints.size()))
-      throw input_error(file, str_cat("layer ", l, ": keypoint index ", k, " out of range"));
-    if (v < 0 || v >= static_cast<int>(layer.mesh.vertices.size()))
-      throw input_error(file, str_cat("layer ", l, ": keypoint vertex ", v, " out of range"));
-    s.keypoints.push_back(k), handles.push_back(v);
-  }
+  s.keypoints = handles.keypoints;
   try {
     if (method == DeformMethod::Lbs)
-      s.lbs.emplace(layer.mesh.vertices, layer.mesh.triangles, handles);
+      s.lbs.emplace(layer.mesh.vertices, layer.mesh.triangles, handles.vertices);
     else
-      s.arap.emplace(layer.mesh.vertices, layer.mesh.triangles, handles, handle_weight);
+      s.arap.emplace(layer.mesh.vertices, layer.mesh.triangles, handles.vertices, handle_weight);
   } catch (const Error& e) {
     if (e.kind() != ErrorKind::Usage) throw;
     throw input_error(file, str_cat("layer ", l, " (", layer.name, "): ", e.what()));
@@ -59,16 +50,12 @@ LayerSolver layer_solver(const rig::Rig& r, size_t l, DeformMethod method, doubl
   return s;
 }
 
-// The bound points of one pose in scene order, from its deformed layer meshes.
+// The bound points of one pose in scene order, from its deformed layer meshes (bindings checked).
 PointList bound_points(const rig::Rig& r, const std::vector<int64_t>& scene_order,
-                       const std::vector<const PointList*>& layer_vertices, const std::string& file) {
+                       const std::vector<const PointList*>& layer_vertices) {
   PointList rig_order(r.bindings.size());
   for (size_t i = 0; i < r.bindings.size(); ++i) {
     const rig::PointBinding& b = r.bindings[i];
-    if (b.layer < 0 || b.layer >= static_cast<int>(r.layers.size()) || b.triangle < 0 ||
-        b.triangle >= static_cast<int>(r.layers[b.layer].mesh.triangles.size()))
-      throw input_error(file, str_cat("a binding refers to layer ", b.layer, " triangle ", b.triangle,
-                                      ", which the rig does not have"));
     const auto& tri = r.layers[b.layer].mesh.triangles[b.triangle];
     const PointList& v = *layer_vertices[b.layer];
     double x = 0, y = 0;
@@ -222,14 +209,15 @@ BakedAnimation bake(const Animation& anim, const std::string& file) {
     const LayerSolver s = layer_solver(r, l, anim.deformation, anim.handle_weight, rig_file);
     for (size_t q = 0; q < poses; ++q) {
       PointList targets;
-      for (const int k : s.keypoints) targets.push_back(b.keypoints_per_pose[q][k]);
+      for (const int64_t k : s.keypoints) targets.push_back(b.keypoints_per_pose[q][k]);
       b.layer_vertices_per_pose[l].push_back(s.solve(targets));
     }
   }
+  check_bindings(r, rig_file);
   for (size_t q = 0; q < poses; ++q) {
     std::vector<const PointList*> layers;
     for (const auto& lv : b.layer_vertices_per_pose) layers.push_back(&lv[q]);
-    b.points_per_pose.push_back(bound_points(r, b.rigged.scene_order, layers, rig_file));
+    b.points_per_pose.push_back(bound_points(r, b.rigged.scene_order, layers));
   }
   return b;
 }

@@ -44,20 +44,10 @@ Deformer make_deformer(const RiggedClipart& rigged, DeformMethod method, double 
   d.num_keypoints = static_cast<int64_t>(r.keypoints.size());
   for (size_t l = 0; l < r.layers.size(); ++l) {
     const rig::RigLayer& layer = r.layers[l];
-    if (layer.keypoint_indices.size() != layer.keypoint_vertices.size())
-      throw input_error(file, str_cat("layer ", l, ": keypoint_indices and keypoint_vertices differ in length"));
-    std::vector<int64_t> kp, hv;
-    for (size_t i = 0; i < layer.keypoint_indices.size(); ++i) {
-      const int k = layer.keypoint_indices[i], v = layer.keypoint_vertices[i];
-      if (k < 0 || k >= d.num_keypoints)
-        throw input_error(file, str_cat("layer ", l, ": keypoint index ", k, " out of range"));
-      if (v < 0 || v >= static_cast<int>(layer.mesh.vertices.size()))
-        throw input_error(file, str_cat("layer ", l, ": keypoint vertex ", v, " out of range"));
-      kp.push_back(k), hv.push_back(v);
-    }
+    const LayerHandles lh = layer_handles(r, l, file);
     const at::Tensor verts = points_tensor(layer.mesh.vertices), faces = triangles_tensor(layer.mesh.triangles);
-    const at::Tensor handles = at::tensor(hv, at::kLong);
-    d.keypoint_indices.push_back(at::tensor(kp, at::kLong));
+    const at::Tensor handles = at::tensor(lh.vertices, at::kLong);
+    d.keypoint_indices.push_back(at::tensor(lh.keypoints, at::kLong));
     d.faces.push_back(faces);
     try {
       if (method == DeformMethod::Lbs)
@@ -72,11 +62,8 @@ Deformer make_deformer(const RiggedClipart& rigged, DeformMethod method, double 
   std::vector<int64_t> lay, tri;
   std::vector<double> bary;
   lay.reserve(r.bindings.size()), tri.reserve(r.bindings.size()), bary.reserve(3 * r.bindings.size());
+  check_bindings(r, file);
   for (const auto& b : r.bindings) {
-    if (b.layer < 0 || b.layer >= static_cast<int>(r.layers.size()) || b.triangle < 0 ||
-        b.triangle >= static_cast<int>(r.layers[b.layer].mesh.triangles.size()))
-      throw input_error(file, str_cat("a binding refers to layer ", b.layer, " triangle ", b.triangle,
-                                      ", which the rig does not have"));
     lay.push_back(b.layer), tri.push_back(b.triangle);
     bary.insert(bary.end(), b.weights.begin(), b.weights.end());
   }

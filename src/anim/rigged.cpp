@@ -11,6 +11,30 @@
 
 namespace aniclipart::anim {
 
+LayerHandles layer_handles(const rig::Rig& r, size_t l, const std::string& file) {
+  const rig::RigLayer& layer = r.layers.at(l);
+  if (layer.keypoint_indices.size() != layer.keypoint_vertices.size())
+    throw input_error(file, str_cat("layer ", l, ": keypoint_indices and keypoint_vertices differ in length"));
+  LayerHandles h;
+  for (size_t i = 0; i < layer.keypoint_indices.size(); ++i) {
+    const int k = layer.keypoint_indices[i], v = layer.keypoint_vertices[i];
+    if (k < 0 || k >= static_cast<int>(r.keypoints.size()))
+      throw input_error(file, str_cat("layer ", l, ": keypoint index ", k, " out of range"));
+    if (v < 0 || v >= static_cast<int>(layer.mesh.vertices.size()))
+      throw input_error(file, str_cat("layer ", l, ": keypoint vertex ", v, " out of range"));
+    h.keypoints.push_back(k), h.vertices.push_back(v);
+  }
+  return h;
+}
+
+void check_bindings(const rig::Rig& r, const std::string& file) {
+  for (const auto& b : r.bindings)
+    if (b.layer < 0 || b.layer >= static_cast<int>(r.layers.size()) || b.triangle < 0 ||
+        b.triangle >= static_cast<int>(r.layers[b.layer].mesh.triangles.size()))
+      throw input_error(file, str_cat("a binding refers to layer ", b.layer, " triangle ", b.triangle,
+                                      ", which the rig does not have"));
+}
+
 RiggedClipart make_rigged(const rig::Rig& rig, const std::string& scene_svg, const std::string& file) {
   RiggedClipart out;
   out.rig = rig;

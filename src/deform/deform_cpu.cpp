@@ -17,6 +17,9 @@ namespace {
 
 using SparseMatrix = Eigen::SparseMatrix<double>;
 
+// Refinement steps of step 1's least squares (each: two sparse products and one Cholesky solve).
+constexpr int kRefinements = 2;
+
 SparseMatrix sparse_matrix(int64_t rows, int64_t cols, const std::vector<MatrixEntry>& entries) {
   std::vector<Eigen::Triplet<double>> t;
   t.reserve(entries.size());
@@ -43,9 +46,6 @@ std::vector<int64_t> flat(const std::vector<std::array<int, 3>>& faces) {
 }
 
 }  // namespace
-
-// Refinement steps of step 1's least squares (each: two sparse products and one Cholesky solve).
-constexpr int kRefinements = 2;
 
 struct ArapCpu::Factors {
   ArapSystem system;

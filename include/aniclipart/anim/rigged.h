@@ -23,6 +23,19 @@ struct RiggedClipart {
   std::vector<int64_t> scene_order;
 };
 
+/// One layer's handles: for each, its global keypoint index and its mesh vertex.
+struct LayerHandles {
+  std::vector<int64_t> keypoints;  ///< into rig.keypoints
+  std::vector<int64_t> vertices;   ///< into the layer's mesh.vertices
+};
+
+/// Layer `layer` of `rig`'s handles, checked. Throws input_error(file, …) naming the layer when
+/// keypoint_indices and keypoint_vertices differ in length or an entry is out of range.
+LayerHandles layer_handles(const rig::Rig& rig, size_t layer, const std::string& file);
+
+/// Throws input_error(file, …) unless every binding refers to an existing layer and triangle.
+void check_bindings(const rig::Rig& rig, const std::string& file);
+
 /// Parses a rig.json document (rig::rig_from_json) and builds its bound scene from "scene_svg".
 /// Throws input_error(file, …) when the document is malformed, has no "scene_svg", or its contours
 /// refer to paths the scene does not have.

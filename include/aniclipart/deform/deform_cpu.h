@@ -18,17 +18,16 @@ class ArapCpu {
  public:
   /// vertices: #V rest positions, faces: #F triangles (vertex indices), handles: #K distinct vertex
   /// indices (the targets' order), weight: the soft handle weight w. arap_precompute's contract:
-  /// throws aniclipart::Error(Usage) with its messages on the same bad inputs. Cost: one sparse QR
-  /// (step 1) and one sparse Cholesky (step 2).
+  /// throws aniclipart::Error(Usage) with its messages on the same bad inputs. Cost: two sparse
+  /// Cholesky factorisations (A1ᵀA1 for step 1, A2ᵀA2 for step 2).
   ArapCpu(const std::vector<svg::Vec2>& vertices, const std::vector<std::array<int, 3>>& faces,
           const std::vector<int64_t>& handles, double weight = 3000.0);
   /// Deformed vertices (#V) for the handle targets (#K, handle order); arap_solve's values.
   /// Throws aniclipart::Error(Usage) if targets.size() != #K.
   std::vector<svg::Vec2> solve(const std::vector<svg::Vec2>& targets) const;
 
-  struct Factors;
-
  private:
+  struct Factors;  ///< the system and its factorisations (Eigen, in the .cpp)
   std::shared_ptr<const Factors> factors_;
 };
 
