@@ -185,7 +185,10 @@ void rasterize_backward_cpu(const RasterLayout& layout, const T* points, const T
   const svg::Rgba bg = layout.background;
   std::vector<std::vector<T>> gw(L);
   for (size_t l = 0; l < L; ++l) gw[l].assign(geo[l].wbar.size(), T(0));
+  // Colour gradients per band of rows, summed in row order after the loop: the same sums whatever
+  // order the bands finish in (the result is bit-for-bit reproducible).
   std::mutex color_mutex;
+  std::vector<std::pair<int64_t, std::vector<T>>> band_colors;
 
   parallel_for(0, layout.height, 4, [&](int64_t yb, int64_t ye) {
     std::vector<T> gcol(L * 4, T(0));
@@ -317,8 +320,11 @@ void rasterize_backward_cpu(const RasterLayout& layout, const T* points, const T
       }
     }
     std::lock_guard<std::mutex> lock(color_mutex);
-    for (size_t i = 0; i < gcol.size(); ++i) grad_colors[i] += gcol[i];
+    band_colors.emplace_back(yb, std::move(gcol));
   });
+  std::sort(band_colors.begin(), band_colors.end(), [](const auto& x, const auto& y) { return x.first < y.first; });
+  for (const auto& band : band_colors)
+    for (size_t i = 0; i < band.second.size(); ++i) grad_colors[i] += band.second[i];
 
   // Edge pass, parallel over paths (a path's points are touched only by its own layers).
   std::vector<std::vector<int>> layers_of_path(layout.paths.size());
