@@ -30,5 +30,8 @@ function(aniclipart_add_test name)
   endif()
   # Test names in CTest are prefixed with the executable ("raster_tests.render_scene.…"), so
   # `ctest -R raster_` selects a module.
-  gtest_discover_tests(${name} TEST_PREFIX "${name}." PROPERTIES LABELS "${labels}" DISCOVERY_TIMEOUT 60)
+  # One OpenBLAS thread under LibTorch's own threads, as the CLI front sets it (README: threaded
+  # OpenBLAS there makes results timing-dependent, and the resume tests compare bit for bit).
+  gtest_discover_tests(${name} TEST_PREFIX "${name}." PROPERTIES LABELS "${labels}" ENVIRONMENT "OPENBLAS_NUM_THREADS=1"
+                       DISCOVERY_TIMEOUT 60)
 endfunction()
