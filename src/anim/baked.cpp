@@ -68,13 +68,6 @@ PointList bound_points(const rig::Rig& r, const std::vector<int64_t>& scene_orde
   return out;
 }
 
-std::vector<imageio::ImageRgba8> expand(const BakedAnimation& b, std::vector<imageio::ImageRgba8> per_pose) {
-  std::vector<imageio::ImageRgba8> out;
-  out.reserve(b.schedule.frame_pose.size());
-  for (const int64_t q : b.schedule.frame_pose) out.push_back(per_pose.at(static_cast<size_t>(q)));
-  return out;
-}
-
 imageio::ImageRgba8 straight_image(const raster::RgbaImage& premultiplied) {
   imageio::ImageRgba8 img;
   img.width = premultiplied.width, img.height = premultiplied.height;
@@ -154,7 +147,7 @@ std::vector<imageio::ImageRgba8> render_bitmap_frames(const BakedAnimation& b, i
       }
     per_pose.push_back(straight_image(canvas));
   }
-  return expand(b, std::move(per_pose));
+  return motion::expand_to_frames(per_pose, b.schedule);
 }
 
 }  // namespace
@@ -223,11 +216,7 @@ BakedAnimation bake(const Animation& anim, const std::string& file) {
 }
 
 std::vector<svg::Scene> frame_scenes(const BakedAnimation& b) {
-  const std::vector<svg::Scene> poses = pose_scenes(b);
-  std::vector<svg::Scene> out;
-  out.reserve(b.schedule.frame_pose.size());
-  for (const int64_t q : b.schedule.frame_pose) out.push_back(poses.at(static_cast<size_t>(q)));
-  return out;
+  return motion::expand_to_frames(pose_scenes(b), b.schedule);
 }
 
 std::vector<imageio::ImageRgba8> render_frames(const BakedAnimation& b, int width, int height,
@@ -240,7 +229,7 @@ std::vector<imageio::ImageRgba8> render_frames(const BakedAnimation& b, int widt
     if (background) o.background = *background;
     per_pose.push_back(straight_image(raster::render_scene_rgba(scene, o)));
   }
-  return expand(b, std::move(per_pose));
+  return motion::expand_to_frames(per_pose, b.schedule);
 }
 
 }  // namespace aniclipart::anim

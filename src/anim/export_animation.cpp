@@ -34,22 +34,14 @@ video::Rgb8 rgb8(const std::optional<svg::Rgba>& c) {
   return {byte(c->r * a + (1 - a)), byte(c->g * a + (1 - a)), byte(c->b * a + (1 - a))};
 }
 
-template <typename T>
-std::vector<T> per_frame(const std::vector<T>& per_pose, const motion::LoopSchedule& schedule) {
-  std::vector<T> out;
-  out.reserve(schedule.frame_pose.size());
-  for (const int64_t q : schedule.frame_pose) out.push_back(per_pose.at(static_cast<size_t>(q)));
-  return out;
-}
-
 vector_anim::PreviewOverlay make_overlay(const BakedAnimation& b) {
   vector_anim::PreviewOverlay o;
   if (b.keypoints_per_pose.empty()) return o;
-  o.keypoints_per_frame = per_frame(b.keypoints_per_pose, b.schedule);
+  o.keypoints_per_frame = motion::expand_to_frames(b.keypoints_per_pose, b.schedule);
   o.bones = b.rigged.rig.bones;
   for (size_t l = 0; l < b.layer_vertices_per_pose.size(); ++l) {
     o.layer_triangles.push_back(b.rigged.rig.layers[l].mesh.triangles);
-    o.layer_vertices_per_frame.push_back(per_frame(b.layer_vertices_per_pose[l], b.schedule));
+    o.layer_vertices_per_frame.push_back(motion::expand_to_frames(b.layer_vertices_per_pose[l], b.schedule));
   }
   // Trajectories: each keypoint's path through the unique poses (finely sampled for Bézier curves).
   std::vector<PointList> path = b.keypoints_per_pose;

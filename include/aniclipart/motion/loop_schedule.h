@@ -4,6 +4,7 @@
 // motion/schedule_tensors.h.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <vector>
 
@@ -30,5 +31,16 @@ LoopSchedule loop_schedule(int64_t num_frames, int64_t loop_count);
 /// ping-pong; L >= 2 always exactly two ping-pongs of Q = floor(N / 2L) poses, i.e. 4Q frames,
 /// which differs from N when L >= 3 or 2L does not divide N (the official bug).
 std::vector<int64_t> official_loop_frames(int64_t num_frames, int64_t loop_count);
+
+/// Per-pose values (#Q of anything) → the #N frames of the schedule (frame f gets
+/// per_pose[frame_pose[f]]; the plain twin of the tensor expand_to_frames in schedule_tensors.h).
+/// Throws std::out_of_range if per_pose has fewer than Q entries.
+template <typename T>
+std::vector<T> expand_to_frames(const std::vector<T>& per_pose, const LoopSchedule& schedule) {
+  std::vector<T> out;
+  out.reserve(schedule.frame_pose.size());
+  for (const int64_t q : schedule.frame_pose) out.push_back(per_pose.at(static_cast<size_t>(q)));
+  return out;
+}
 
 }  // namespace aniclipart::motion
