@@ -2,6 +2,8 @@
 // stacked system, once) and the step-2 Cholesky factor. See docs/deformation.md.
 #include <ATen/ATen.h>
 
+#include <algorithm>
+#include <limits>
 #include <type_traits>
 
 #include "aniclipart/core/error.h"
@@ -45,11 +47,19 @@ ARAPData arap_precompute(const at::Tensor& vertices, const at::Tensor& faces, co
   at::Tensor rhs1 = at::zeros({2 * ne + 2 * nk, 2 * nk}, at::kDouble);
   auto* pb = rhs1.data_ptr<double>();
   for (int64_t r = 0; r < 2 * nk; ++r) pb[(2 * ne + r) * (2 * nk) + r] = weight;
-  // step1 = A1⁺ [0; w I]: least squares by QR with column pivoting (no normal equations).
-  auto [sol, residuals, rank, sv] = at::linalg_lstsq(a1, rhs1, c10::nullopt, std::string("gelsy"));
-  ANICLIPART_CHECK(rank.item<int64_t>() == 2 * nv, "the step-1 system is rank deficient (rank ",
-                   rank.item<int64_t>(), " of ", 2 * nv, "): degenerate mesh geometry");
-  d.step1 = sol.contiguous();
+  // step1 = A1⁺ [0; w I]: least squares by Householder QR, A1 = QR, step1 = R⁻¹ (Qᵀ [0; w I]) (no normal
+  // equations). Not lstsq's "gelsy": LibTorch 1.13 leaves its pivot array uninitialised, so the result
+  // (and the rank) depended on what the allocator handed out (pytorch/pytorch#187411).
+  auto [qr, tau] = at::geqrf(a1);
+  const at::Tensor r = qr.narrow(0, 0, 2 * nv).triu();
+  // Full column rank ⇔ no diagonal entry of R negligible beside the largest (gelsy's default rcond).
+  const at::Tensor diag = r.diagonal().abs();
+  const double rcond = std::numeric_limits<double>::epsilon() * static_cast<double>(std::max(a1.size(0), a1.size(1)));
+  const int64_t negligible = (diag <= diag.max() * rcond).sum().item<int64_t>();
+  ANICLIPART_CHECK(negligible == 0, "the step-1 system is rank deficient (rank ", 2 * nv - negligible, " of ", 2 * nv,
+                   "): degenerate mesh geometry");
+  const at::Tensor qt_rhs = at::ormqr(qr, tau, rhs1, /*left=*/true, /*transpose=*/true).narrow(0, 0, 2 * nv);
+  d.step1 = at::linalg_solve_triangular(r, qt_rhs, /*upper=*/true).contiguous();
 
   // Step 2: A2ᵀA2 = graph Laplacian of the edges + w² at the handle diagonal; shared by x and y.
   at::Tensor n2 = at::zeros({nv, nv}, at::kDouble);

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <set>
+#include <string>
 #include <vector>
 
 #include "aniclipart/core/error.h"
@@ -142,6 +143,26 @@ TEST(ArapSolve, ManDanceMatchesDenseReferenceSolve) {
   EXPECT_LT(e2, 1e-9);
 }
 
+// The precompute depends only on its inputs, not on what the allocator hands out: LibTorch 1.13's
+// lstsq(driver="gelsy") left its pivot array uninitialised, so stale integers fixed columns of the
+// pivoted QR and the step-1 map changed in its last bits from call to call (a resumed run then
+// drifted from an uninterrupted one).
+TEST(ArapPrecompute, IsBitIdenticalOnDirtyMemory) {
+  const TestMesh m = test::man_dance_mesh();
+  const ARAPData ref = arap_precompute(m.vertices, m.faces, m.handles, 3000.0);
+  const int64_t n = 2 * m.vertices.size(0);
+  for (int round = 0; round < 6; ++round) {
+    {  // freed integer blocks of the sizes a solver's workspaces take, full of non-zero values
+      std::vector<at::Tensor> junk;
+      for (int64_t size : {n, n + 1, 2 * n, n / 2 + round})
+        junk.push_back(at::full({size}, round % 2 ? 1 : 7 + round, at::kInt));
+    }
+    const ARAPData d = arap_precompute(m.vertices, m.faces, m.handles, 3000.0);
+    EXPECT_TRUE(at::equal(d.step1, ref.step1)) << "round " << round << ": the step-1 map changed";
+    EXPECT_TRUE(at::equal(d.step2_chol, ref.step2_chol)) << "round " << round << ": the step-2 factor changed";
+  }
+}
+
 TEST(ArapSolve, RigidMotionOfAllHandlesMovesMeshRigidly) {
   const TestMesh m = test::grid_mesh(5, 4, 10.0, {0, 5, 14, 29});
   const ARAPData d = arap_precompute(m.vertices, m.faces, m.handles);
@@ -207,6 +228,21 @@ TEST(ArapPrecompute, RejectsBadInput) {
   EXPECT_THROW(arap_precompute(nan_v, m.faces, m.handles), Error);
   at::Tensor extra = at::cat({m.vertices, at::zeros({1, 2}, at::kDouble)});
   EXPECT_THROW(arap_precompute(extra, m.faces, m.handles), Error);  // unused vertex
+}
+
+TEST(ArapPrecompute, RefusesHandlesThatCoincide) {
+  // Two handles at one point leave the rotation and scale about it free: A1 loses two ranks.
+  const TestMesh m = test::grid_mesh(3, 3, 10.0, {0, 15});
+  for (const double gap : {0.0, 1e-9}) {
+    at::Tensor v = m.vertices.clone();
+    v.select(0, 15).copy_(v.select(0, 0) + gap);
+    try {
+      arap_precompute(v, m.faces, m.handles, 3000.0);
+      ADD_FAILURE() << "gap " << gap << ": no error";
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find("rank deficient (rank 30 of 32)"), std::string::npos) << e.what();
+    }
+  }
 }
 
 TEST(ArapSolve, RejectsWrongTargetShape) {
