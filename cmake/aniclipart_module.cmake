@@ -30,8 +30,8 @@ function(aniclipart_add_test name)
   endif()
   # Test names in CTest are prefixed with the executable ("raster_tests.render_scene.…"), so
   # `ctest -R raster_` selects a module.
-  # One OpenBLAS thread under LibTorch's own threads, as the CLI front sets it (README: threaded
-  # OpenBLAS there makes results timing-dependent, and the resume tests compare bit for bit).
+  # One OpenBLAS thread under LibTorch's own threads, as the CLI front sets it (README): no
+  # oversubscribed cores, and the same BLAS numerics in the test processes as in the CLI they run.
   gtest_discover_tests(${name} TEST_PREFIX "${name}." PROPERTIES LABELS "${labels}" ENVIRONMENT "OPENBLAS_NUM_THREADS=1"
                        DISCOVERY_TIMEOUT 60)
 endfunction()

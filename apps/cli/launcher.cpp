@@ -35,9 +35,10 @@ std::string sibling(const char* name, const char* env_override) {
 
 [[noreturn]] void hand_over(const std::string& binary, char** argv) {
   // LibTorch parallelises on its own threads and calls BLAS from them; a multi-threaded OpenBLAS
-  // (Debian's pthread build) under that makes results depend on timing (its FAQ: use one thread in
-  // a threaded program), e.g. a resumed `animate` differed from the uninterrupted run in the 7th
-  // digit. OpenBLAS reads this when it loads, so it is set before the exec (unless the user set it).
+  // (Debian's pthread build) under that oversubscribes the cores (its FAQ: use one thread in a
+  // threaded program; a tiny-model batch item ran 1.7x slower without this) and gives other last
+  // bits than the single-threaded BLAS the tests use. OpenBLAS reads this when it loads, so it is
+  // set before the exec (unless the user set it).
   ::setenv("OPENBLAS_NUM_THREADS", "1", /*overwrite=*/0);
   ::execvp(binary.c_str(), argv);
   std::fprintf(stderr, "aniclipart: internal error: cannot run %s (%s); it is built and installed beside aniclipart\n",
