@@ -21,6 +21,7 @@
 #include "aniclipart/rig/triangulate.h"
 #include "aniclipart/svg/normalize.h"
 #include "aniclipart/svg/read_svg.h"
+#include "rig/rig_checks.h"
 #include "rig/rig_scenes.h"
 #include "test_paths.h"
 
@@ -230,18 +231,7 @@ TEST(RigJson, BadBitmapSourceIsAnInputError) {
   imageio::ImageRgba8 img = render_png(dancer(), 64);
   const std::string text = rig_to_json(rig_bitmap(img, RigOptions{}, nullptr, "d.png"));
   auto expect_bad = [&](const std::string& from, const std::string& to, const std::string& what) {
-    std::string t = text;
-    const size_t at = t.find(from);
-    ASSERT_NE(at, std::string::npos) << from;
-    t.replace(at, from.size(), to);
-    try {
-      rig_from_json(t, "broken.json");
-      ADD_FAILURE() << "no error for " << to;
-    } catch (const Error& e) {
-      EXPECT_EQ(e.kind(), ErrorKind::BadInput);
-      EXPECT_NE(std::string(e.what()).find("broken.json"), std::string::npos) << e.what();
-      EXPECT_NE(std::string(e.what()).find(what), std::string::npos) << e.what();
-    }
+    test::expect_rig_json_refused(text, from, to, "broken.json", what);
   };
   expect_bad("\"png_base64\":\"", "\"png_base64\":\"!!!!", "base64");
   expect_bad("\"png_base64\":\"iVBOR", "\"png_base64\":\"AAAAA", "PNG");

@@ -138,17 +138,7 @@ TEST(RigJson, RefusesIndicesThatAreNotIntsAndABadCanvas) {
   const Example e = load("dog");
   const std::string good = rig_to_json(rig_scene(e.scene, RigOptions{}, &e.kp), "<svg/>");
   auto expect_bad = [&](const std::string& from, const std::string& to, const std::string& field) {
-    std::string text = good;
-    const size_t at = text.find(from);
-    ASSERT_NE(at, std::string::npos) << from;
-    text.replace(at, from.size(), to);
-    try {
-      rig_from_json(text, "rig.json");
-      ADD_FAILURE() << "accepted " << to;
-    } catch (const Error& err) {
-      EXPECT_EQ(err.kind(), ErrorKind::BadInput) << err.what();
-      EXPECT_NE(std::string(err.what()).find(field), std::string::npos) << err.what();
-    }
+    test::expect_rig_json_refused(good, from, to, "rig.json", field);
   };
   expect_bad("\"bindings\":[[0,", "\"bindings\":[[4.1e116,", "bindings");
   expect_bad("\"bindings\":[[0,", "\"bindings\":[[3000000000,", "bindings");

@@ -4,11 +4,32 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <string>
 
+#include "aniclipart/core/error.h"
 #include "aniclipart/rig/rig.h"
+#include "aniclipart/rig/rig_json.h"
 #include "aniclipart/rig/triangulate.h"
 
 namespace aniclipart::test {
+
+/// Replaces the first `from` in the rig.json `text` with `to` and expects rig_from_json(…, `source`)
+/// to refuse it as bad input whose message names `source` and contains `fragment`.
+inline void expect_rig_json_refused(const std::string& text, const std::string& from, const std::string& to,
+                                    const std::string& source, const std::string& fragment) {
+  std::string edited = text;
+  const size_t at = edited.find(from);
+  ASSERT_NE(at, std::string::npos) << from;
+  edited.replace(at, from.size(), to);
+  try {
+    rig::rig_from_json(edited, source);
+    ADD_FAILURE() << "accepted " << to;
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::BadInput) << e.what();
+    EXPECT_NE(std::string(e.what()).find(source), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find(fragment), std::string::npos) << e.what();
+  }
+}
 
 /// Expects `r` to be a valid rig of `s`: one binding per point (of the scene when `same_points`),
 /// every binding reproducing its point, every triangle within the quality bounds, keypoints at their
